@@ -25,6 +25,8 @@ pub struct CheckReport {
     pub steps_estimate: f64,
     /// Estimated memory (bytes).
     pub memory_bytes: f64,
+    /// Each paddle's name, particle count and derived wave parameters.
+    pub paddles: Vec<(String, usize, crate::sim::waves::WaveInfo)>,
 }
 
 /// Builds the case and evaluates the first time step.
@@ -60,6 +62,15 @@ pub fn check(case: &Case) -> CheckReport {
         dt0,
         steps_estimate: case.time.end / dt0,
         memory_bytes: n as f64 * per,
+        paddles: built
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(k, b)| {
+                let count = ps.body.iter().filter(|&&x| x as usize == k + 1).count();
+                b.wave.clone().map(|w| (b.name.clone(), count, w))
+            })
+            .collect(),
     }
 }
 
@@ -88,6 +99,10 @@ impl CheckReport {
         );
         for (p, c) in case.fluid.phases.iter().zip(&self.c0) {
             let _ = writeln!(s, "c0          {c:.4} m/s ({})", p.name);
+        }
+        for (name, count, w) in &self.paddles {
+            s.push_str(&w.render(name));
+            let _ = writeln!(s, "            {count} boundary particles");
         }
         let _ = writeln!(s, "dt (first)  {:.4e} s", self.dt0);
         let _ = writeln!(

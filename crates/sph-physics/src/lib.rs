@@ -8,10 +8,11 @@
 //! (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24, and Δt),
 //! [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density diffusion),
 //! [`grenier2009`] (interface pressure term, eq. 8), [`morris2000`] (surface tension,
-//! eq. 9–18).
+//! eq. 9–18), [`altomare2017`] (damping zone).
 
 #![warn(missing_docs)]
 
+pub mod altomare2017;
 pub mod forces;
 pub mod fourtakas2019;
 pub mod grenier2009;
@@ -28,6 +29,7 @@ pub mod shepard;
 pub mod solver;
 pub mod tait;
 
+pub use altomare2017::DampingZone;
 pub use monaghan1989::{BodyMotion, NoBodies};
 pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};

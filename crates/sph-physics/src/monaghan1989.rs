@@ -13,6 +13,7 @@
 
 use crate::params::{Params, ViscosityKind};
 use crate::particles::{Kind, Particles, FIXED_BODY};
+use crate::altomare2017::damping_factor;
 use rayon::prelude::*;
 
 /// Prescribed motion of boundary bodies (paddles, booms): the position and velocity at time
@@ -156,8 +157,9 @@ pub(crate) fn advance(
                             let z_half = sz[i] + half * uz_half;
                             *xi = 2.0 * x_half - sx[i];
                             *zi = 2.0 * z_half - sz[i];
-                            *vxi = 2.0 * ux_half - svx[i];
-                            *vzi = 2.0 * uz_half - svz[i];
+                            let damp = damping_factor(&params.damping, *xi, dt);
+                            *vxi = (2.0 * ux_half - svx[i]) * damp;
+                            *vzi = (2.0 * uz_half - svz[i]) * damp;
                         }
                     }
                     *pi = eos[phase[i] as usize].pressure(new_rho);

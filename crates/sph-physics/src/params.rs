@@ -82,6 +82,8 @@ pub struct Params {
     /// Surface-tension coefficient σ (N/m) between phase 0 and the other phases (Morris 2000),
     /// if any.
     pub surface_tension: Option<f64>,
+    /// Damping zones (sponge layers) acting on the fluid velocity; none by default.
+    pub damping: Vec<crate::altomare2017::DampingZone>,
 }
 
 impl Params {

@@ -12,7 +12,7 @@ use ron::extensions::Extensions;
 use super::error::{CaseError, CaseErrors};
 use super::locate::{next_token_start, token_text_at, Position, SourceMap};
 use super::overrides::{apply_overrides, override_path};
-use super::schema::Case;
+use super::schema::{Case, Motion};
 use super::validate::{validate, FieldError};
 
 /// The RON options case files are read with: the defaults plus `implicit_some`.
@@ -45,13 +45,34 @@ pub fn parse_case_str_with_overrides(
     overrides: &[String],
 ) -> Result<Case, CaseErrors> {
     let case = parse_ron(src, file)?;
-    let case = apply_overrides(&case, overrides)?;
-    let errors = locate_errors(&validate(&case), src, file, overrides);
+    let mut case = apply_overrides(&case, overrides)?;
+    let mut field_errors = read_motion_files(&mut case, file);
+    field_errors.extend(validate(&case));
+    let errors = locate_errors(&field_errors, src, file, overrides);
     if errors.is_empty() {
         Ok(case)
     } else {
         Err(CaseErrors(errors))
     }
+}
+
+/// Reads the `File` paddle motions of `case` (paths relative to the case file's folder) into
+/// their samples; the errors name the field.
+fn read_motion_files(case: &mut Case, file: &Path) -> Vec<FieldError> {
+    let dir = file.parent().unwrap_or(Path::new("."));
+    let mut errors = Vec::new();
+    for (i, p) in case.geometry.paddles.iter_mut().enumerate() {
+        if let Motion::File { path, samples } = &mut p.motion {
+            match crate::sim::waves::read_motion_file(&dir.join(&*path)) {
+                Ok(s) => *samples = s,
+                Err(e) => errors.push(FieldError::new(
+                    format!("geometry.paddles.{i}.motion.path"),
+                    format!("expected a readable CSV of `t,x` samples: {e}"),
+                )),
+            }
+        }
+    }
+    errors
 }
 
 /// Parse `src` into a [`Case`] without validating it; `file` names the source in the error.

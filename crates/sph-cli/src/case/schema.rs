@@ -291,6 +291,119 @@ pub struct Geometry {
     /// (⌈support·h/Δx⌉) for Dynamic, 1 for Repulsive.
     #[serde(default)]
     pub layers: Option<u32>,
+    /// Piston wave makers; default none.
+    #[serde(default)]
+    pub paddles: Vec<Paddle>,
+    /// Damping zones (sponge layers) that relax the fluid velocity to zero; default none.
+    #[serde(default)]
+    pub damping: Vec<Damping>,
+}
+
+/// A piston wave maker: a vertical wall of boundary particles whose face is at x at rest, with
+/// the fluid on its right (+x), moved horizontally by `motion` (model.md §3).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Paddle {
+    /// Name, used for the columns of `bodies.csv`; default "paddle".
+    #[serde(default = "default_paddle_name")]
+    pub name: String,
+    /// x of the paddle face at rest (m).
+    pub x: f64,
+    /// Bottom of the paddle (m); default: the bottom of the walls.
+    #[serde(default)]
+    pub z0: Option<f64>,
+    /// Top of the paddle (m); default: the top of the walls.
+    #[serde(default)]
+    pub z1: Option<f64>,
+    /// Still-water depth in front of the paddle for the wave theory (m); default: the still-water
+    /// level (top of the fluid blocks) minus the paddle's bottom.
+    #[serde(default)]
+    pub depth: Option<f64>,
+    /// Motion law.
+    pub motion: Motion,
+}
+
+/// A paddle motion law. Periodic and irregular laws start with a ramp of the displacement,
+/// r(t) = ½(1 − cos(πt/T_r)), over `ramp_periods` periods.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum Motion {
+    /// Linear regular waves, X = (S/2) sin(2πt/T) (eq. 27–28); give exactly one of `height`
+    /// (the stroke then follows by Biesel's transfer function, model.md §3) and `stroke`.
+    Regular {
+        /// Target wave height H (m).
+        #[serde(default)]
+        height: Option<f64>,
+        /// Stroke S (m), peak to peak.
+        #[serde(default)]
+        stroke: Option<f64>,
+        /// Period T (s).
+        period: f64,
+        /// Ramp length in periods; default 1.
+        #[serde(default = "default_ramp")]
+        ramp_periods: f64,
+    },
+    /// First-order cnoidal waves by Goring's method (paddle velocity = the wave's depth-averaged
+    /// velocity c·η/(d + η), its mean removed).
+    Cnoidal {
+        /// Wave height H (m).
+        height: f64,
+        /// Period T (s).
+        period: f64,
+        /// Ramp length in periods; default 1.
+        #[serde(default = "default_ramp")]
+        ramp_periods: f64,
+    },
+    /// One solitary wave of height H by Goring's method; the paddle starts at once and stops
+    /// after a stroke of about √(16Hd/3).
+    Solitary {
+        /// Wave height H (m).
+        height: f64,
+    },
+    /// Irregular waves from a JONSWAP spectrum: linear components, each with Biesel's stroke,
+    /// phases from `seed`.
+    Jonswap {
+        /// Significant wave height H_m0 (m).
+        hs: f64,
+        /// Peak period T_p (s).
+        tp: f64,
+        /// Peak enhancement factor γ; default 3.3.
+        #[serde(default = "default_gamma_jonswap")]
+        gamma: f64,
+        /// Number of components over [0.5, 3]·f_p; default 100.
+        #[serde(default = "default_components")]
+        components: u32,
+        /// Seed of the random phases; default 1.
+        #[serde(default = "default_seed")]
+        seed: u64,
+        /// Ramp length in peak periods; default 2.
+        #[serde(default = "default_ramp_jonswap")]
+        ramp_periods: f64,
+    },
+    /// Displacement X(t) from a CSV file of two columns `t,x` (s, m), a header line allowed,
+    /// interpolated by cubic Hermite splines; X is held after the last line. A relative path
+    /// is taken from the case file's folder.
+    File {
+        /// Path of the CSV file.
+        path: String,
+        /// The samples, read when the case is loaded.
+        #[serde(skip)]
+        samples: Vec<(f64, f64)>,
+    },
+}
+
+/// A damping zone: the fluid velocity is relaxed as u ← u·exp(−β Δt) with
+/// β = rate·s², s = (x − x_start)/(x_end − x_start) clamped to [0, 1].
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// Start of the zone (m): no damping there.
+    pub x_start: f64,
+    /// End of the zone (m): the full rate there and beyond (may be left of `x_start`).
+    pub x_end: f64,
+    /// Full rate β (1/s); default 10.
+    #[serde(default = "default_damping_rate")]
+    pub rate: f64,
 }
 
 /// Time integration (predictor–corrector, eq. 22–24; variable Δt, model.md §2).
@@ -327,6 +440,36 @@ pub struct Output {
     /// Checkpoint every this many seconds of wall time; default 600; 0 turns it off.
     #[serde(default)]
     pub checkpoint_wall_s: Option<f64>,
+    /// Free-surface gauges (written to `gauges.csv` at `diagnostics_interval`); default none.
+    #[serde(default)]
+    pub gauges: Vec<Gauge>,
+    /// Run-up gauges (highest fluid point over an x range, in `gauges.csv`); default none.
+    #[serde(default)]
+    pub runup: Vec<Runup>,
+}
+
+/// A free-surface gauge: the elevation above the still-water level of the highest point on
+/// the vertical line at x where the kernel-summed fluid fraction Σ V_j W is 0.5.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Gauge {
+    /// Column name in `gauges.csv`.
+    pub name: String,
+    /// x (m).
+    pub x: f64,
+}
+
+/// A run-up gauge: the highest z reached by fluid with x in [x0, x1] (a fluid particle counts
+/// if the fluid fraction at its position is at least 0.3, so lone drops are not run-up).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Runup {
+    /// Column name in `gauges.csv`.
+    pub name: String,
+    /// Left end of the range (m).
+    pub x0: f64,
+    /// Right end of the range (m).
+    pub x1: f64,
 }
 
 /// A point probe: Shepard-interpolated pressure and velocity of the fluid at (x, z).
@@ -367,4 +510,25 @@ fn default_delta() -> f64 {
 }
 fn default_cfl() -> f64 {
     0.2
+}
+fn default_paddle_name() -> String {
+    "paddle".to_string()
+}
+fn default_ramp() -> f64 {
+    1.0
+}
+fn default_ramp_jonswap() -> f64 {
+    2.0
+}
+fn default_gamma_jonswap() -> f64 {
+    3.3
+}
+fn default_components() -> u32 {
+    100
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_damping_rate() -> f64 {
+    10.0
 }

@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
-use super::schema::{Block, Case, Wall};
+use super::schema::{Block, Case, Motion, Wall};
 
 /// One validation error: a dotted field path and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -238,7 +238,11 @@ impl Checker {
 /// height ≤ 0, a polyline of fewer than 2 points or with a zero-length segment; 0 wall
 /// layers; an end time ≤ 0, a CFL number outside (0, 1], dt_max ≤ 0; output intervals < 0;
 /// probes outside the walls' bounding box or with duplicate names; an empty case name or one
-/// with a path separator; any non-finite number.
+/// with a path separator; any non-finite number. Paddles: a face outside the walls, a
+/// bottom not below the top, a depth ≤ 0, wave heights, strokes and periods ≤ 0, both or
+/// neither of `height` and `stroke`, a ramp < 0, a cnoidal wave that first-order theory
+/// cannot make, JONSWAP γ < 1 or 0 components, duplicate names. Damping zones of zero length
+/// or a rate < 0; gauges and run-up ranges outside the walls, x1 ≤ x0, duplicate names.
 pub fn validate(case: &Case) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
 
@@ -620,7 +624,118 @@ pub fn validate(case: &Case) -> Vec<FieldError> {
         }
     }
 
+    check_waves(&mut c, case, walls_box, tol);
     c.errors
+}
+
+/// The paddles, damping zones and gauges.
+fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) {
+    let inside_x = |x: f64| walls_box.is_none_or(|w| x >= w.x0 - tol && x <= w.x1 + tol);
+    let mut names: HashMap<&str, usize> = HashMap::new();
+    for (i, p) in case.geometry.paddles.iter().enumerate() {
+        let base = format!("geometry.paddles.{i}");
+        if let Some(&j) = names.get(p.name.as_str()) {
+            c.err(
+                format!("{base}.name"),
+                format!("expected a unique paddle name, found {:?}, the name of paddle {j} too", p.name),
+            );
+        }
+        names.insert(&p.name, i);
+        if c.finite(&format!("{base}.x"), p.x, "a paddle position x (m)") && !inside_x(p.x) {
+            c.err(
+                format!("{base}.x"),
+                format!("expected a paddle inside the walls' x range, found {}", num(p.x)),
+            );
+        }
+        let (z0, z1) = crate::sim::build::paddle_extent(case, p);
+        if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
+            c.err(
+                format!("{base}.z1"),
+                format!("expected a paddle top above its bottom, found z0 = {}, z1 = {}", num(z0), num(z1)),
+            );
+        }
+        let depth = crate::sim::build::paddle_depth(case, p);
+        let depth_ok = c.positive(&format!("{base}.depth"), depth, "a still-water depth > 0 at the paddle (m)");
+        let m = format!("{base}.motion");
+        let ok = match &p.motion {
+            Motion::Regular { height, stroke, period, ramp_periods } => {
+                let mut ok = c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
+                ok &= c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)");
+                match (height, stroke) {
+                    (Some(h), None) => ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)"),
+                    (None, Some(st)) => ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)"),
+                    _ => {
+                        c.err(m.clone(), "expected exactly one of `height` (m) and `stroke` (m)");
+                        ok = false;
+                    }
+                }
+                ok
+            }
+            Motion::Cnoidal { height, period, ramp_periods } => {
+                let mut ok = c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)");
+                ok &= c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
+                ok & c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)")
+            }
+            Motion::Solitary { height } => c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)"),
+            Motion::Jonswap { hs, tp, gamma, components, ramp_periods, .. } => {
+                let mut ok = c.positive(&format!("{m}.hs"), *hs, "a significant height > 0 (m)");
+                ok &= c.positive(&format!("{m}.tp"), *tp, "a peak period > 0 (s)");
+                ok &= c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)");
+                if !(gamma.is_finite() && *gamma >= 1.0) {
+                    c.err(format!("{m}.gamma"), format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)));
+                    ok = false;
+                }
+                if *components == 0 {
+                    c.err(format!("{m}.components"), "expected at least one component, found 0");
+                    ok = false;
+                }
+                ok
+            }
+            // the file is read (and its errors reported) when the case is loaded
+            Motion::File { .. } => false,
+        };
+        if ok && depth_ok {
+            let g = crate::sim::build::gravity_magnitude(case);
+            if let Err(e) = crate::sim::waves::paddle_law(p, depth, g) {
+                c.err(m, format!("expected a wave the paddle can make: {e}"));
+            }
+        }
+    }
+    for (i, d) in case.geometry.damping.iter().enumerate() {
+        let base = format!("geometry.damping.{i}");
+        c.finite(&format!("{base}.x_start"), d.x_start, "a position (m)");
+        if c.finite(&format!("{base}.x_end"), d.x_end, "a position (m)") && d.x_end == d.x_start {
+            c.err(format!("{base}.x_end"), "expected a zone of non-zero length (x_end ≠ x_start)");
+        }
+        c.non_negative(&format!("{base}.rate"), d.rate, "a rate ≥ 0 (1/s)");
+    }
+    let mut gnames: HashMap<&str, String> = HashMap::new();
+    let o = &case.output;
+    let named = o.gauges.iter().enumerate().map(|(i, g)| (format!("output.gauges.{i}"), &g.name))
+        .chain(o.runup.iter().enumerate().map(|(i, r)| (format!("output.runup.{i}"), &r.name)));
+    for (base, name) in named {
+        if name.is_empty() {
+            c.err(format!("{base}.name"), "expected a non-empty gauge name, found \"\"");
+        } else if let Some(other) = gnames.get(name.as_str()) {
+            c.err(format!("{base}.name"), format!("expected a unique gauge name, found {name:?}, the name of {other} too"));
+        } else {
+            gnames.insert(name, base.clone());
+        }
+    }
+    for (i, g) in o.gauges.iter().enumerate() {
+        let path = format!("output.gauges.{i}.x");
+        if c.finite(&path, g.x, "a gauge position x (m)") && !inside_x(g.x) {
+            c.err(path, format!("expected a gauge inside the walls' x range, found {}", num(g.x)));
+        }
+    }
+    for (i, r) in o.runup.iter().enumerate() {
+        let base = format!("output.runup.{i}");
+        let ok = c.finite(&format!("{base}.x0"), r.x0, "a position (m)")
+            & c.finite(&format!("{base}.x1"), r.x1, "a position (m)");
+        if ok && r.x1 <= r.x0 {
+            c.err(format!("{base}.x1"), format!("expected x1 > x0 = {}, found {}", num(r.x0), num(r.x1)));
+        }
+    }
 }
 
 #[cfg(test)]

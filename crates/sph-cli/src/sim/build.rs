@@ -1,14 +1,32 @@
 //! Builds the particles and solver parameters of a case.
 
-use crate::case::{Block, BoundaryModel, Case, DensityDiffusionModel, Slip, ViscosityModel, Wall};
+use super::waves::{paddle_law, WaveInfo};
+use crate::case::{
+    Block, BoundaryModel, Case, DensityDiffusionModel, Paddle, Slip, ViscosityModel, Wall,
+};
 use nalgebra::Point2;
-use sph_boundaries::{tank, WallLine, WallSet};
+use sph_boundaries::{tank, BodyLaw, RigidBodies, WallLine, WallSet};
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
-    flags, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams, Tait,
-    ViscosityKind, WallModel, FIXED_BODY,
+    flags, DampingZone, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams,
+    Tait, ViscosityKind, WallModel, FIXED_BODY,
 };
+
+/// A moving rigid body of a case (a paddle), body index = position in [`Built::bodies`] + 1.
+#[derive(Clone, Debug)]
+pub struct BuiltBody {
+    /// Name (columns of `bodies.csv`).
+    pub name: String,
+    /// Motion law.
+    pub law: BodyLaw,
+    /// Derived wave parameters (paddles).
+    pub wave: Option<WaveInfo>,
+    /// Ids of the body's face-layer particles (within Δx of its face).
+    pub face: Vec<u32>,
+    /// Face normal (into the fluid) of each face particle.
+    pub face_normals: Vec<(f64, f64)>,
+}
 
 /// Everything a run needs, derived from a case.
 #[derive(Clone, Debug)]
@@ -29,6 +47,47 @@ pub struct Built {
     pub c0: f64,
     /// Height of the fluid (m), the depth used by the c0 rule.
     pub fluid_height: f64,
+    /// Still-water level: the top of the fluid lattice (m).
+    pub still_water_level: f64,
+    /// Moving bodies.
+    pub bodies: Vec<BuiltBody>,
+    /// Their motion, for the solver.
+    pub motion: RigidBodies,
+}
+
+/// The bottom and top (z0, z1) of a paddle (m): its own, else the walls' extent.
+pub fn paddle_extent(case: &Case, paddle: &Paddle) -> (f64, f64) {
+    let walls = WallSet::new(wall_lines(case));
+    let (_, wz0, _, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
+    (paddle.z0.unwrap_or(wz0), paddle.z1.unwrap_or(wz1))
+}
+
+/// The still-water depth in front of a paddle (m): its `depth`, else the top of the fluid
+/// blocks minus the paddle's bottom.
+pub fn paddle_depth(case: &Case, paddle: &Paddle) -> f64 {
+    let top = case
+        .fluid
+        .blocks
+        .iter()
+        .map(|b| block_bbox(b).3)
+        .fold(f64::NEG_INFINITY, f64::max);
+    paddle
+        .depth
+        .unwrap_or(top - paddle_extent(case, paddle).0)
+}
+
+/// |g| of a case (m/s²).
+pub fn gravity_magnitude(case: &Case) -> f64 {
+    (case.gravity.0.powi(2) + case.gravity.1.powi(2)).sqrt()
+}
+
+/// The wall line of a paddle's face: from its top down to its bottom, the fluid on +x.
+pub fn paddle_line(case: &Case, paddle: &Paddle) -> WallLine {
+    let (z0, z1) = paddle_extent(case, paddle);
+    WallLine {
+        points: vec![Point2::new(paddle.x, z1), Point2::new(paddle.x, z0)],
+        free_slip: false,
+    }
 }
 
 /// The wall lines of a case.
@@ -175,6 +234,9 @@ pub fn build(case: &Case) -> Built {
     let h = f.h_factor * dx;
     let walls = WallSet::new(wall_lines(case));
     let (wx0, wz0, wx1, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
+    let mut all_lines = wall_lines(case);
+    all_lines.extend(case.geometry.paddles.iter().map(|p| paddle_line(case, p)));
+    let fluid_walls = WallSet::new(all_lines);
     let origin = (wx0, wz0);
     let layers = case
         .geometry
@@ -183,7 +245,7 @@ pub fn build(case: &Case) -> Built {
             BoundaryModel::Dynamic => (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32,
             BoundaryModel::Repulsive => 1,
         });
-    let fluid = fluid_points(case, &walls, origin);
+    let fluid = fluid_points(case, &fluid_walls, origin);
     let (fz_min, fz_max) = fluid
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
@@ -194,7 +256,7 @@ pub fn build(case: &Case) -> Built {
     } else {
         fz_max - fz_min + dx
     };
-    let g = (case.gravity.0.powi(2) + case.gravity.1.powi(2)).sqrt();
+    let g = gravity_magnitude(case);
     let depth = f.sound_speed.depth.unwrap_or(fluid_height);
     let c0 = f
         .sound_speed
@@ -249,6 +311,16 @@ pub fn build(case: &Case) -> Built {
                 delta: f.density_diffusion.delta,
             },
         },
+        damping: case
+            .geometry
+            .damping
+            .iter()
+            .map(|d| DampingZone {
+                x_start: d.x_start,
+                x_end: d.x_end,
+                rate: d.rate,
+            })
+            .collect(),
     };
 
     let mut ps = Particles::default();
@@ -283,6 +355,47 @@ pub fn build(case: &Case) -> Built {
             normal: (w.normal.x, w.normal.y),
         });
     }
+    let mut bodies = Vec::new();
+    for (k, paddle) in case.geometry.paddles.iter().enumerate() {
+        let body = (k + 1) as u16;
+        let (z0, _) = paddle_extent(case, paddle);
+        let (law, info) = paddle_law(paddle, paddle_depth(case, paddle), g)
+            .unwrap_or_else(|e| panic!("paddle `{}`: {e} (the case was not validated)", paddle.name));
+        let mut face = Vec::new();
+        let mut face_normals = Vec::new();
+        for w in WallSet::new(vec![paddle_line(case, paddle)]).particles(dx, layers) {
+            if w.pos.y <= z0 {
+                continue; // the bed's particles are below
+            }
+            if paddle.x - w.pos.x < dx {
+                face.push(ps.len() as u32);
+                face_normals.push((w.normal.x, w.normal.y));
+            }
+            ps.push(NewParticle {
+                x: w.pos.x,
+                z: w.pos.y,
+                vx: 0.0,
+                vz: 0.0,
+                rho: rho_ref,
+                mass: rho_ref * dx * dx,
+                phase: 0,
+                kind: Kind::Boundary,
+                flags: 0,
+                body,
+                normal: (w.normal.x, w.normal.y),
+            });
+        }
+        bodies.push(BuiltBody {
+            name: paddle.name.clone(),
+            law: BodyLaw::Piston(law),
+            wave: Some(info),
+            face,
+            face_normals,
+        });
+    }
+    let motion = RigidBodies {
+        laws: bodies.iter().map(|b| b.law.clone()).collect(),
+    };
     set_hydrostatic_density(&mut ps, &params, origin.0);
 
     let ext = (wx1 - wx0).max(wz1 - wz0);
@@ -302,5 +415,8 @@ pub fn build(case: &Case) -> Built {
         origin,
         c0,
         fluid_height,
+        still_water_level,
+        bodies,
+        motion,
     }
 }

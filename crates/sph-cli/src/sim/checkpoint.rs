@@ -37,6 +37,10 @@ pub struct Checkpoint {
     pub diagnostics: CsvTable,
     /// Probe samples so far.
     pub probes: CsvTable,
+    /// Gauge samples so far.
+    pub gauges: CsvTable,
+    /// Body samples so far.
+    pub bodies: CsvTable,
     /// Per-phase statistics so far (one table per `output.phases` entry).
     pub phase_tables: Vec<CsvTable>,
     /// VTU files so far (time, relative path).
@@ -61,6 +65,10 @@ struct Header {
     pvd: Vec<(f64, String)>,
     #[serde(default)]
     phase_tables: Vec<StoredTable>,
+    #[serde(default)]
+    gauges: StoredTable,
+    #[serde(default)]
+    bodies: StoredTable,
 }
 
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
@@ -103,6 +111,8 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
             .iter()
             .map(|t| (t.header().to_vec(), rows_out(t.rows())))
             .collect(),
+        gauges: (c.gauges.header().to_vec(), rows_out(c.gauges.rows())),
+        bodies: (c.bodies.header().to_vec(), rows_out(c.bodies.rows())),
     };
     let hj = serde_json::to_vec(&header)?;
     let mut out = Vec::with_capacity(hj.len() + ps.len() * 100 + 64);
@@ -213,6 +223,8 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         vtu_index: header.vtu_index,
         diagnostics,
         probes,
+        gauges: table_in(&header.gauges.0, header.gauges.1),
+        bodies: table_in(&header.bodies.0, header.bodies.1),
         pvd_entries: header.pvd,
         phase_tables,
     })

@@ -3,9 +3,11 @@
 
 pub mod build;
 pub mod checkpoint;
+pub mod gauges;
 pub mod phase_diagnostics;
 pub mod probes;
 pub mod run;
+pub mod waves;
 
 pub use build::{build, Built};
 pub use run::{run, RunOptions, RunReport, Sample};

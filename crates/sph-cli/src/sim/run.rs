@@ -3,6 +3,7 @@
 
 use super::build::{build, Built};
 use super::checkpoint::{self, Checkpoint};
+use super::gauges::{body_header, body_row, gauge_header, gauge_row};
 use super::phase_diagnostics;
 use super::probes::ProbeIndex;
 use crate::case::Case;
@@ -12,7 +13,7 @@ use crate::output::vtu::{write_vtu, Frame, Pvd};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_kernels::{with_kernel, Kernel};
-use sph_physics::{fixed_chunk_sum, Kind, NoBodies, Particles, Solver};
+use sph_physics::{fixed_chunk_sum, Kind, Particles, Solver};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -65,6 +66,10 @@ pub struct RunReport {
     pub diagnostics: CsvTable,
     /// Probe time series (also `probes.csv`).
     pub probes: CsvTable,
+    /// Free-surface and run-up gauges (also `gauges.csv`).
+    pub gauges: CsvTable,
+    /// Moving bodies: displacement, velocity, force (also `bodies.csv`).
+    pub bodies: CsvTable,
     /// Per-phase statistics of the phases in `output.phases` (name, table; also
     /// `phase_<name>.csv`).
     pub phases: Vec<(String, CsvTable)>,
@@ -146,6 +151,10 @@ fn run_with<K: Kernel>(
     let ph_ref: Vec<&str> = ph.iter().map(|s| s.as_str()).collect();
     let mut diagnostics = CsvTable::new(&dh_ref);
     let mut probes = CsvTable::new(&ph_ref);
+    let gh = gauge_header(case);
+    let mut gauges = CsvTable::new(&gh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let bh = body_header(&built);
+    let mut bodies = CsvTable::new(&bh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let phase_ids: Vec<(String, u8)> = case
         .output
         .phases
@@ -187,6 +196,8 @@ fn run_with<K: Kernel>(
         sched.vtu_index = c.vtu_index;
         diagnostics = c.diagnostics;
         probes = c.probes;
+        gauges = c.gauges;
+        bodies = c.bodies;
         if c.phase_tables.len() == phase_tables.len() {
             phase_tables = c.phase_tables;
         }
@@ -228,6 +239,8 @@ fn run_with<K: Kernel>(
             }
             diagnostics.push(diag_row(&solver, &built));
             probes.push(probe_row(&solver, case));
+            gauges.push(gauge_row(&solver.kernel, &solver.particles, case, &built, t));
+            bodies.push(body_row(&solver.particles, &built, t));
             for ((_, k), table) in phase_ids.iter().zip(phase_tables.iter_mut()) {
                 let st = phase_diagnostics::phase_stats(
                     &solver.kernel,
@@ -261,7 +274,7 @@ fn run_with<K: Kernel>(
         if done {
             break;
         }
-        solver.step(&NoBodies);
+        solver.step(&built.motion);
         if last_bar.elapsed().as_secs_f64() > 0.2 {
             bar.set_position((solver.time * 1000.0) as u64);
             let rate = (solver.steps - steps0) as f64 / start.elapsed().as_secs_f64();
@@ -272,8 +285,7 @@ fn run_with<K: Kernel>(
             last_bar = Instant::now();
         }
         if ckpt_every > 0.0 && last_ckpt.elapsed().as_secs_f64() > ckpt_every {
-            diagnostics.write(&out.join("diagnostics.csv"))?;
-            probes.write(&out.join("probes.csv"))?;
+            write_tables(out, &diagnostics, &probes, &gauges, &bodies)?;
             write_phase_tables(out, &phase_ids, &phase_tables)?;
             checkpoint::write(
                 &ckpt_path,
@@ -289,6 +301,8 @@ fn run_with<K: Kernel>(
                     vtu_index: sched.vtu_index,
                     diagnostics: diagnostics.clone(),
                     probes: probes.clone(),
+                    gauges: gauges.clone(),
+                    bodies: bodies.clone(),
                     phase_tables: phase_tables.clone(),
                     pvd_entries: pvd.entries().to_vec(),
                 },
@@ -299,8 +313,7 @@ fn run_with<K: Kernel>(
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let steps = solver.steps - steps0;
-    diagnostics.write(&out.join("diagnostics.csv"))?;
-    probes.write(&out.join("probes.csv"))?;
+    write_tables(out, &diagnostics, &probes, &gauges, &bodies)?;
     write_phase_tables(out, &phase_ids, &phase_tables)?;
     let summary = Summary {
         case: case.name.clone(),
@@ -335,6 +348,8 @@ fn run_with<K: Kernel>(
         summary,
         diagnostics,
         probes,
+        gauges,
+        bodies,
         phases: phase_ids
             .into_iter()
             .map(|(n, _)| n)
@@ -342,6 +357,26 @@ fn run_with<K: Kernel>(
             .collect(),
         out_dir: out.clone(),
     })
+}
+
+/// `diagnostics.csv` and `probes.csv`, and `gauges.csv` / `bodies.csv` when the case has
+/// gauges or moving bodies.
+fn write_tables(
+    out: &Path,
+    diagnostics: &CsvTable,
+    probes: &CsvTable,
+    gauges: &CsvTable,
+    bodies: &CsvTable,
+) -> Result<()> {
+    diagnostics.write(&out.join("diagnostics.csv"))?;
+    probes.write(&out.join("probes.csv"))?;
+    if gauges.header().len() > 1 {
+        gauges.write(&out.join("gauges.csv"))?;
+    }
+    if bodies.header().len() > 1 {
+        bodies.write(&out.join("bodies.csv"))?;
+    }
+    Ok(())
 }
 
 fn write_phase_tables(out: &Path, ids: &[(String, u8)], tables: &[CsvTable]) -> Result<()> {

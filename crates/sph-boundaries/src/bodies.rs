@@ -1,0 +1,82 @@
+//! Rigid boundary bodies moved by a prescribed law (paddles now; towed booms plug in here).
+//!
+//! Body 0 is the fixed walls ([`sph_physics::FIXED_BODY`]); body b ≥ 1 is `laws[b − 1]`. A
+//! particle of a body with reference position (x₀, z₀) is at (x₀ + X(t), z₀) with velocity
+//! (U(t), 0): the predictor–corrector sets position and velocity at each sub-step's time
+//! (t + Δt/2, then t + Δt), model.md eq. (22)–(24) and (27)–(28).
+
+use crate::wavemaker::PaddleLaw;
+use sph_physics::BodyMotion;
+
+/// How one rigid body moves.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BodyLaw {
+    /// Horizontal motion of a piston paddle.
+    Piston(PaddleLaw),
+    /// Translation at constant velocity (vx, vz) (m/s) from the reference position.
+    Towed {
+        /// Velocity x (m/s).
+        vx: f64,
+        /// Velocity z (m/s).
+        vz: f64,
+    },
+    /// At rest.
+    Fixed,
+}
+
+impl BodyLaw {
+    /// Displacement (dx, dz) and velocity (vx, vz) at `t`.
+    pub fn at(&self, t: f64) -> [f64; 4] {
+        match self {
+            BodyLaw::Piston(l) => {
+                let (x, u) = l.at(t);
+                [x, 0.0, u, 0.0]
+            }
+            BodyLaw::Towed { vx, vz } => [vx * t, vz * t, *vx, *vz],
+            BodyLaw::Fixed => [0.0; 4],
+        }
+    }
+}
+
+/// The moving bodies of a case.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RigidBodies {
+    /// Law of body b at index b − 1.
+    pub laws: Vec<BodyLaw>,
+}
+
+impl BodyMotion for RigidBodies {
+    fn state(&self, body: u16, x0: f64, z0: f64, t: f64) -> [f64; 4] {
+        match (body as usize).checked_sub(1).and_then(|b| self.laws.get(b)) {
+            Some(l) => {
+                let [dx, dz, vx, vz] = l.at(t);
+                [x0 + dx, z0 + dz, vx, vz]
+            }
+            None => [x0, z0, 0.0, 0.0],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bodies_move_by_their_law() {
+        let b = RigidBodies {
+            laws: vec![
+                BodyLaw::Towed { vx: 0.5, vz: 0.0 },
+                BodyLaw::Piston(PaddleLaw::Regular {
+                    stroke: 0.2,
+                    period: 1.0,
+                    ramp: 0.0,
+                }),
+            ],
+        };
+        assert_eq!(b.state(0, 1.0, 2.0, 3.0), [1.0, 2.0, 0.0, 0.0]);
+        assert_eq!(b.state(1, 1.0, 2.0, 2.0), [2.0, 2.0, 0.5, 0.0]);
+        let s = b.state(2, 1.0, 2.0, 0.25);
+        assert!((s[0] - 1.1).abs() < 1e-12 && s[2].abs() < 1e-12);
+        assert_eq!(b.state(9, 1.0, 2.0, 3.0), [1.0, 2.0, 0.0, 0.0]);
+    }
+}

@@ -1,0 +1,147 @@
+//! Wave gauges: free-surface elevation on vertical lines, run-up on slopes, and the force of
+//! the fluid on the moving bodies (paddles), sampled into `gauges.csv` and `bodies.csv`.
+//!
+//! Free surface at a gauge x: the fluid fraction φ(z) = Σ_j V_j W(|(x, z) − r_j|) of the fluid
+//! particles (≈ 1 inside the fluid, ½ on a free surface, 0 outside) is scanned from above the
+//! highest fluid particle within the kernel support of the line down to the bed, in steps of
+//! Δx/4; the surface is the first (highest) z where φ reaches ½, linearly interpolated
+//! between the two scan points that bracket it. The elevation is that z minus the still-water
+//! level. NaN where the line holds no fluid.
+//!
+//! Force on a body: F = −Σ_b P_b Δx n_b over the body's face layer (its boundary particles
+//! within Δx of the face, n_b the face normal into the fluid), per unit width (N/m): the
+//! pressure of the dynamic boundary particles acting on the face they stand for. It includes
+//! the hydrostatic part.
+
+use super::build::Built;
+use super::probes::ProbeIndex;
+use crate::case::Case;
+use sph_kernels::Kernel;
+use sph_physics::{Kind, Particles};
+
+/// Column names of `gauges.csv`.
+pub fn gauge_header(case: &Case) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    for g in &case.output.gauges {
+        h.push(format!("{}_eta", g.name));
+    }
+    for r in &case.output.runup {
+        h.push(format!("{}_z", r.name));
+    }
+    h
+}
+
+/// Column names of `bodies.csv`.
+pub fn body_header(built: &Built) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    for b in &built.bodies {
+        for q in ["x", "u", "fx", "fz"] {
+            h.push(format!("{}_{q}", b.name));
+        }
+    }
+    h
+}
+
+/// The free-surface elevation (m above `still_water_level`) at `x`, NaN if no fluid is there.
+pub fn surface_elevation<K: Kernel>(
+    kernel: &K,
+    ps: &Particles,
+    index: &ProbeIndex,
+    x: f64,
+    z_bottom: f64,
+    still_water_level: f64,
+    dx: f64,
+) -> f64 {
+    let reach = kernel.support_radius();
+    let top = (0..ps.len())
+        .filter(|&i| ps.kind[i] == Kind::Fluid && (ps.x[i] - x).abs() < reach)
+        .map(|i| ps.z[i])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !top.is_finite() {
+        return f64::NAN;
+    }
+    let step = 0.25 * dx;
+    let mut z = top + reach;
+    let mut phi_above = 0.0;
+    while z > z_bottom {
+        let phi = index.sample(kernel, ps, x, z).fluid_fraction;
+        if phi >= 0.5 {
+            let zs = if phi > phi_above {
+                z + step * (phi - 0.5) / (phi - phi_above)
+            } else {
+                z
+            };
+            return zs - still_water_level;
+        }
+        phi_above = phi;
+        z -= step;
+    }
+    f64::NAN
+}
+
+/// The highest z of fluid with x in [x0, x1] whose fluid fraction is at least 0.3; NaN if none.
+pub fn runup<K: Kernel>(kernel: &K, ps: &Particles, index: &ProbeIndex, x0: f64, x1: f64) -> f64 {
+    let mut cand: Vec<usize> = (0..ps.len())
+        .filter(|&i| ps.kind[i] == Kind::Fluid && ps.x[i] >= x0 && ps.x[i] <= x1)
+        .collect();
+    cand.sort_by(|&a, &b| ps.z[b].total_cmp(&ps.z[a]).then(ps.id[a].cmp(&ps.id[b])));
+    cand.into_iter()
+        .find(|&i| index.sample(kernel, ps, ps.x[i], ps.z[i]).fluid_fraction >= 0.3)
+        .map_or(f64::NAN, |i| ps.z[i])
+}
+
+/// One row of `gauges.csv`.
+pub fn gauge_row<K: Kernel>(
+    kernel: &K,
+    ps: &Particles,
+    case: &Case,
+    built: &Built,
+    t: f64,
+) -> Vec<f64> {
+    let mut row = vec![t];
+    if case.output.gauges.is_empty() && case.output.runup.is_empty() {
+        return row;
+    }
+    let index = ProbeIndex::new(ps);
+    let zb = built.walls.bbox().map_or(f64::NEG_INFINITY, |b| b.1);
+    for g in &case.output.gauges {
+        row.push(surface_elevation(
+            kernel,
+            ps,
+            &index,
+            g.x,
+            zb,
+            built.still_water_level,
+            case.fluid.dx,
+        ));
+    }
+    for r in &case.output.runup {
+        row.push(runup(kernel, ps, &index, r.x0, r.x1));
+    }
+    row
+}
+
+/// One row of `bodies.csv`: each body's displacement, velocity and force (N/m).
+pub fn body_row(ps: &Particles, built: &Built, t: f64) -> Vec<f64> {
+    let mut row = vec![t];
+    if built.bodies.is_empty() {
+        return row;
+    }
+    // position of each particle id in the (sorted) arrays
+    let mut at = vec![0usize; ps.len()];
+    for (i, &id) in ps.id.iter().enumerate() {
+        at[id as usize] = i;
+    }
+    let dx = built.params.dx;
+    for b in &built.bodies {
+        let [bx, _, bu, _] = b.law.at(t);
+        let (mut fx, mut fz) = (0.0, 0.0);
+        for (&id, &(nx, nz)) in b.face.iter().zip(&b.face_normals) {
+            let p = ps.p[at[id as usize]];
+            fx -= p * dx * nx;
+            fz -= p * dx * nz;
+        }
+        row.extend([bx, bu, fx, fz]);
+    }
+    row
+}
