@@ -329,6 +329,19 @@ pub fn compare_outputs(a: &Path, b: &Path) -> (Vec<String>, usize) {
         "probes.csv".to_string(),
         "particles.pvd".to_string(),
     ];
+    // the wave outputs, where a case has gauges or moving bodies
+    for extra in ["gauges.csv", "bodies.csv"] {
+        let (ia, ib) = (a.join(extra).exists(), b.join(extra).exists());
+        if ia != ib {
+            problems.push(format!(
+                "{extra} is in only one of {} and {}",
+                a.display(),
+                b.display()
+            ));
+        } else if ia {
+            names.push(extra.to_string());
+        }
+    }
     names.extend(va.into_iter().filter(|f| vb.contains(f)));
     for name in &names {
         let read = |d: &Path| {

@@ -47,7 +47,10 @@ pub struct RigidBodies {
 
 impl BodyMotion for RigidBodies {
     fn state(&self, body: u16, x0: f64, z0: f64, t: f64) -> [f64; 4] {
-        match (body as usize).checked_sub(1).and_then(|b| self.laws.get(b)) {
+        match (body as usize)
+            .checked_sub(1)
+            .and_then(|b| self.laws.get(b))
+        {
             Some(l) => {
                 let [dx, dz, vx, vz] = l.at(t);
                 [x0 + dx, z0 + dz, vx, vz]

@@ -11,9 +11,9 @@
 //! Boundary particles follow their body's prescribed motion at every sub-step; their density
 //! is integrated like the fluid's (dynamic boundary particles).
 
+use crate::altomare2017::damping_factor;
 use crate::params::{Params, ViscosityKind};
 use crate::particles::{Kind, Particles, FIXED_BODY};
-use crate::altomare2017::damping_factor;
 use rayon::prelude::*;
 
 /// Prescribed motion of boundary bodies (paddles, booms): the position and velocity at time

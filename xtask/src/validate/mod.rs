@@ -11,6 +11,7 @@ mod oil_plume;
 mod phases;
 mod report;
 mod square_droplet;
+mod waves;
 
 pub use report::{Check, Metric, Outcome};
 
@@ -81,6 +82,20 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.5,
         default: true,
         run: hysing::run_case,
+    },
+    ValidationCase {
+        name: "regular-waves-flume",
+        description: "linear regular waves: heights at 1, 1.5, 2 L; damping-zone reflection",
+        coarsen: COARSEN,
+        default: true,
+        run: waves::run_regular,
+    },
+    ValidationCase {
+        name: "cnoidal-beach-1in35",
+        description: "cnoidal waves on a 1:35 beach (the paper's problem 3)",
+        coarsen: COARSEN,
+        default: true,
+        run: waves::run_cnoidal,
     },
 ];
 

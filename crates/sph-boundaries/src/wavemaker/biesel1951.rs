@@ -98,7 +98,11 @@ mod tests {
             let s = 2.0 * PI / t;
             assert_relative_eq!(s * s, 9.81 * w.k * (w.k * d).tanh(), max_relative = 1e-12);
             // L = L0 tanh(kd), eq. (31)-(32)
-            assert_relative_eq!(w.length, 9.81 * t * t / (2.0 * PI) * w.kd.tanh(), max_relative = 1e-12);
+            assert_relative_eq!(
+                w.length,
+                9.81 * t * t / (2.0 * PI) * w.kd.tanh(),
+                max_relative = 1e-12
+            );
         }
         // shallow water: H/S → kd; deep water: H/S → 2
         assert_relative_eq!(height_to_stroke(1e-3), 1e-3, max_relative = 1e-3);

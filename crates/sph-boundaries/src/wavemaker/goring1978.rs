@@ -53,8 +53,7 @@ fn cnoidal_for(m1: f64, height: f64, depth: f64, g: f64) -> (f64, f64, f64, f64,
     let m = 1.0 - m1;
     let (k, e) = complete_ke(m1);
     let length = depth * (16.0 * m * depth / (3.0 * height)).sqrt() * k;
-    let c = (g * depth).sqrt()
-        * (1.0 + height / (m * depth) * (1.0 - 0.5 * m - 1.5 * e / k));
+    let c = (g * depth).sqrt() * (1.0 + height / (m * depth) * (1.0 - 0.5 * m - 1.5 * e / k));
     (k, e, length, c, height / m * (1.0 - m - e / k))
 }
 
@@ -74,14 +73,14 @@ impl CnoidalWave {
         // small m gives a vanishing, then negative, first-order celerity (T → ∞ then < 0):
         // bracket the root scanning down from m₁ = e⁻³⁶ on the long-wave branch
         let mut hi = 36.0f64;
-        if !(t_of(hi) >= period) {
+        if t_of(hi).is_nan() || t_of(hi) < period {
             return None;
         }
         let mut lo = hi;
         loop {
             lo *= 0.9;
             let t = t_of(lo);
-            if !(t > 0.0) || lo < 1e-3 {
+            if t.is_nan() || t <= 0.0 || lo < 1e-3 {
                 return None;
             }
             if t < period {
@@ -92,7 +91,7 @@ impl CnoidalWave {
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
             let tm = t_of(mid);
-            if !(tm > 0.0) || tm < period {
+            if tm.is_nan() || tm <= 0.0 || tm < period {
                 lo = mid;
             } else {
                 hi = mid;
@@ -155,9 +154,7 @@ impl CnoidalWave {
         let mean = xs[..n].iter().sum::<f64>() / n as f64;
         let t: Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
         let x: Vec<f64> = xs.iter().map(|v| v - mean).collect();
-        let u: Vec<f64> = (0..=n)
-            .map(|i| rhs(xs[i], t[i], ubar))
-            .collect();
+        let u: Vec<f64> = (0..=n).map(|i| rhs(xs[i], t[i], ubar)).collect();
         Hermite::new(t, x, u)
     }
 }

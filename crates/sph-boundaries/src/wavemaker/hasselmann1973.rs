@@ -95,7 +95,10 @@ mod tests {
         let m0: f64 = c.iter().map(|c| 0.5 * c.wave_amplitude.powi(2)).sum();
         assert_relative_eq!(4.0 * m0.sqrt(), 0.1, max_relative = 1e-12);
         assert_eq!(c, jonswap_components(0.1, 1.5, 3.3, 0.5, 200, 7, 9.81));
-        assert_ne!(c[0].phase, jonswap_components(0.1, 1.5, 3.3, 0.5, 200, 8, 9.81)[0].phase);
+        assert_ne!(
+            c[0].phase,
+            jonswap_components(0.1, 1.5, 3.3, 0.5, 200, 8, 9.81)[0].phase
+        );
         // the spectrum peaks at f_p
         let fp = 1.0 / 1.5;
         let peak = c

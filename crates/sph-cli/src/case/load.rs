@@ -630,6 +630,56 @@ mod tests {
             phase: "oil".into(),
             points: vec![(0.1, 0.1), (0.2, 0.1), (0.1, 0.2)],
         });
+        let motions = [
+            Motion::Regular {
+                height: Some(0.02),
+                stroke: Some(0.03),
+                period: 1.0,
+                ramp_periods: 1.0,
+            },
+            Motion::Cnoidal {
+                height: 0.02,
+                period: 3.0,
+                ramp_periods: 1.0,
+            },
+            Motion::Solitary { height: 0.02 },
+            Motion::Jonswap {
+                hs: 0.02,
+                tp: 1.0,
+                gamma: 3.3,
+                components: 10,
+                seed: 1,
+                ramp_periods: 2.0,
+            },
+            Motion::File {
+                path: "x.csv".into(),
+                samples: vec![],
+            },
+        ];
+        for (k, motion) in motions.into_iter().enumerate() {
+            c.geometry.paddles.push(Paddle {
+                name: format!("p{k}"),
+                x: 0.0,
+                z0: Some(0.0),
+                z1: Some(0.1),
+                depth: Some(0.1),
+                motion,
+            });
+        }
+        c.geometry.damping.push(Damping {
+            x_start: 0.1,
+            x_end: 0.2,
+            rate: 1.0,
+        });
+        c.output.gauges.push(Gauge {
+            name: "g".into(),
+            x: 0.1,
+        });
+        c.output.runup.push(Runup {
+            name: "r".into(),
+            x0: 0.1,
+            x1: 0.2,
+        });
         let names = crate::case::overrides::dotted_names(&c);
         assert!(names.len() > 40, "{names:?}");
         for (path, _) in names {
@@ -648,6 +698,8 @@ mod tests {
                 || generic.starts_with("geometry.walls.N.")
             {
                 DOC.contains(&format!("`{}`", parts[3]))
+            } else if generic.starts_with("geometry.paddles.N.motion.") {
+                DOC.contains(&format!("`{}`", parts[4]))
             } else {
                 DOC.contains(&format!("`{generic}`"))
             };

@@ -637,56 +637,113 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
         if let Some(&j) = names.get(p.name.as_str()) {
             c.err(
                 format!("{base}.name"),
-                format!("expected a unique paddle name, found {:?}, the name of paddle {j} too", p.name),
+                format!(
+                    "expected a unique paddle name, found {:?}, the name of paddle {j} too",
+                    p.name
+                ),
             );
         }
         names.insert(&p.name, i);
         if c.finite(&format!("{base}.x"), p.x, "a paddle position x (m)") && !inside_x(p.x) {
             c.err(
                 format!("{base}.x"),
-                format!("expected a paddle inside the walls' x range, found {}", num(p.x)),
+                format!(
+                    "expected a paddle inside the walls' x range, found {}",
+                    num(p.x)
+                ),
             );
         }
         let (z0, z1) = crate::sim::build::paddle_extent(case, p);
         if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
             c.err(
                 format!("{base}.z1"),
-                format!("expected a paddle top above its bottom, found z0 = {}, z1 = {}", num(z0), num(z1)),
+                format!(
+                    "expected a paddle top above its bottom, found z0 = {}, z1 = {}",
+                    num(z0),
+                    num(z1)
+                ),
             );
         }
         let depth = crate::sim::build::paddle_depth(case, p);
-        let depth_ok = c.positive(&format!("{base}.depth"), depth, "a still-water depth > 0 at the paddle (m)");
+        let depth_ok = c.positive(
+            &format!("{base}.depth"),
+            depth,
+            "a still-water depth > 0 at the paddle (m)",
+        );
         let m = format!("{base}.motion");
         let ok = match &p.motion {
-            Motion::Regular { height, stroke, period, ramp_periods } => {
+            Motion::Regular {
+                height,
+                stroke,
+                period,
+                ramp_periods,
+            } => {
                 let mut ok = c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
-                ok &= c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)");
+                ok &= c.non_negative(
+                    &format!("{m}.ramp_periods"),
+                    *ramp_periods,
+                    "a ramp ≥ 0 (periods)",
+                );
                 match (height, stroke) {
-                    (Some(h), None) => ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)"),
-                    (None, Some(st)) => ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)"),
+                    (Some(h), None) => {
+                        ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)")
+                    }
+                    (None, Some(st)) => {
+                        ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)")
+                    }
                     _ => {
-                        c.err(m.clone(), "expected exactly one of `height` (m) and `stroke` (m)");
+                        c.err(
+                            m.clone(),
+                            "expected exactly one of `height` (m) and `stroke` (m)",
+                        );
                         ok = false;
                     }
                 }
                 ok
             }
-            Motion::Cnoidal { height, period, ramp_periods } => {
+            Motion::Cnoidal {
+                height,
+                period,
+                ramp_periods,
+            } => {
                 let mut ok = c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)");
                 ok &= c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
-                ok & c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)")
+                ok & c.non_negative(
+                    &format!("{m}.ramp_periods"),
+                    *ramp_periods,
+                    "a ramp ≥ 0 (periods)",
+                )
             }
-            Motion::Solitary { height } => c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)"),
-            Motion::Jonswap { hs, tp, gamma, components, ramp_periods, .. } => {
+            Motion::Solitary { height } => {
+                c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)")
+            }
+            Motion::Jonswap {
+                hs,
+                tp,
+                gamma,
+                components,
+                ramp_periods,
+                ..
+            } => {
                 let mut ok = c.positive(&format!("{m}.hs"), *hs, "a significant height > 0 (m)");
                 ok &= c.positive(&format!("{m}.tp"), *tp, "a peak period > 0 (s)");
-                ok &= c.non_negative(&format!("{m}.ramp_periods"), *ramp_periods, "a ramp ≥ 0 (periods)");
+                ok &= c.non_negative(
+                    &format!("{m}.ramp_periods"),
+                    *ramp_periods,
+                    "a ramp ≥ 0 (periods)",
+                );
                 if !(gamma.is_finite() && *gamma >= 1.0) {
-                    c.err(format!("{m}.gamma"), format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)));
+                    c.err(
+                        format!("{m}.gamma"),
+                        format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)),
+                    );
                     ok = false;
                 }
                 if *components == 0 {
-                    c.err(format!("{m}.components"), "expected at least one component, found 0");
+                    c.err(
+                        format!("{m}.components"),
+                        "expected at least one component, found 0",
+                    );
                     ok = false;
                 }
                 ok
@@ -705,19 +762,37 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
         let base = format!("geometry.damping.{i}");
         c.finite(&format!("{base}.x_start"), d.x_start, "a position (m)");
         if c.finite(&format!("{base}.x_end"), d.x_end, "a position (m)") && d.x_end == d.x_start {
-            c.err(format!("{base}.x_end"), "expected a zone of non-zero length (x_end ≠ x_start)");
+            c.err(
+                format!("{base}.x_end"),
+                "expected a zone of non-zero length (x_end ≠ x_start)",
+            );
         }
         c.non_negative(&format!("{base}.rate"), d.rate, "a rate ≥ 0 (1/s)");
     }
     let mut gnames: HashMap<&str, String> = HashMap::new();
     let o = &case.output;
-    let named = o.gauges.iter().enumerate().map(|(i, g)| (format!("output.gauges.{i}"), &g.name))
-        .chain(o.runup.iter().enumerate().map(|(i, r)| (format!("output.runup.{i}"), &r.name)));
+    let named = o
+        .gauges
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (format!("output.gauges.{i}"), &g.name))
+        .chain(
+            o.runup
+                .iter()
+                .enumerate()
+                .map(|(i, r)| (format!("output.runup.{i}"), &r.name)),
+        );
     for (base, name) in named {
         if name.is_empty() {
-            c.err(format!("{base}.name"), "expected a non-empty gauge name, found \"\"");
+            c.err(
+                format!("{base}.name"),
+                "expected a non-empty gauge name, found \"\"",
+            );
         } else if let Some(other) = gnames.get(name.as_str()) {
-            c.err(format!("{base}.name"), format!("expected a unique gauge name, found {name:?}, the name of {other} too"));
+            c.err(
+                format!("{base}.name"),
+                format!("expected a unique gauge name, found {name:?}, the name of {other} too"),
+            );
         } else {
             gnames.insert(name, base.clone());
         }
@@ -725,7 +800,13 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
     for (i, g) in o.gauges.iter().enumerate() {
         let path = format!("output.gauges.{i}.x");
         if c.finite(&path, g.x, "a gauge position x (m)") && !inside_x(g.x) {
-            c.err(path, format!("expected a gauge inside the walls' x range, found {}", num(g.x)));
+            c.err(
+                path,
+                format!(
+                    "expected a gauge inside the walls' x range, found {}",
+                    num(g.x)
+                ),
+            );
         }
     }
     for (i, r) in o.runup.iter().enumerate() {
@@ -733,7 +814,10 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
         let ok = c.finite(&format!("{base}.x0"), r.x0, "a position (m)")
             & c.finite(&format!("{base}.x1"), r.x1, "a position (m)");
         if ok && r.x1 <= r.x0 {
-            c.err(format!("{base}.x1"), format!("expected x1 > x0 = {}, found {}", num(r.x0), num(r.x1)));
+            c.err(
+                format!("{base}.x1"),
+                format!("expected x1 > x0 = {}, found {}", num(r.x0), num(r.x1)),
+            );
         }
     }
 }
@@ -813,6 +897,8 @@ mod tests {
                 ],
                 boundary: BoundaryModel::Dynamic,
                 layers: None,
+                paddles: vec![],
+                damping: vec![],
             },
             time: Time {
                 end: 1.0,
@@ -844,6 +930,67 @@ mod tests {
 
     fn block(case: &mut Case, i: usize) -> &mut Block {
         &mut case.fluid.blocks[i]
+    }
+
+    #[test]
+    fn wave_fields_are_checked() {
+        let mut c = dam();
+        c.geometry.paddles.push(Paddle {
+            name: "p".into(),
+            x: 0.05,
+            z0: None,
+            z1: None,
+            depth: None,
+            motion: Motion::Regular {
+                height: Some(0.05),
+                stroke: Some(0.1),
+                period: 1.0,
+                ramp_periods: 1.0,
+            },
+        });
+        c.geometry.paddles.push(Paddle {
+            name: "p".into(),
+            x: 5.0,
+            z0: None,
+            z1: None,
+            depth: None,
+            motion: Motion::Cnoidal {
+                height: 0.05,
+                period: 0.5,
+                ramp_periods: 1.0,
+            },
+        });
+        c.geometry.damping.push(Damping {
+            x_start: 1.0,
+            x_end: 1.0,
+            rate: -1.0,
+        });
+        c.output.gauges.push(Gauge {
+            name: "g".into(),
+            x: 9.0,
+        });
+        c.output.runup.push(Runup {
+            name: "g".into(),
+            x0: 1.0,
+            x1: 0.5,
+        });
+        let p = paths(&c);
+        for want in [
+            "geometry.paddles.0.motion",
+            "geometry.paddles.1.name",
+            "geometry.paddles.1.x",
+            "geometry.paddles.1.motion",
+            "geometry.damping.0.x_end",
+            "geometry.damping.0.rate",
+            "output.gauges.0.x",
+            "output.runup.0.name",
+            "output.runup.0.x1",
+        ] {
+            assert!(p.iter().any(|q| q == want), "no error at {want}: {p:?}");
+        }
+        assert!(validate(&c)
+            .iter()
+            .any(|e| e.path == "geometry.paddles.1.motion" && e.message.contains("cnoidal")));
     }
 
     #[test]

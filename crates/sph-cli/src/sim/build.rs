@@ -9,8 +9,8 @@ use sph_boundaries::{tank, BodyLaw, RigidBodies, WallLine, WallSet};
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
-    flags, DampingZone, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams,
-    Tait, ViscosityKind, WallModel, FIXED_BODY,
+    flags, DampingZone, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams, Tait,
+    ViscosityKind, WallModel, FIXED_BODY,
 };
 
 /// A moving rigid body of a case (a paddle), body index = position in [`Built::bodies`] + 1.
@@ -71,9 +71,7 @@ pub fn paddle_depth(case: &Case, paddle: &Paddle) -> f64 {
         .iter()
         .map(|b| block_bbox(b).3)
         .fold(f64::NEG_INFINITY, f64::max);
-    paddle
-        .depth
-        .unwrap_or(top - paddle_extent(case, paddle).0)
+    paddle.depth.unwrap_or(top - paddle_extent(case, paddle).0)
 }
 
 /// |g| of a case (m/s²).
@@ -359,8 +357,9 @@ pub fn build(case: &Case) -> Built {
     for (k, paddle) in case.geometry.paddles.iter().enumerate() {
         let body = (k + 1) as u16;
         let (z0, _) = paddle_extent(case, paddle);
-        let (law, info) = paddle_law(paddle, paddle_depth(case, paddle), g)
-            .unwrap_or_else(|e| panic!("paddle `{}`: {e} (the case was not validated)", paddle.name));
+        let (law, info) = paddle_law(paddle, paddle_depth(case, paddle), g).unwrap_or_else(|e| {
+            panic!("paddle `{}`: {e} (the case was not validated)", paddle.name)
+        });
         let mut face = Vec::new();
         let mut face_normals = Vec::new();
         for w in WallSet::new(vec![paddle_line(case, paddle)]).particles(dx, layers) {

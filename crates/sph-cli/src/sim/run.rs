@@ -239,7 +239,13 @@ fn run_with<K: Kernel>(
             }
             diagnostics.push(diag_row(&solver, &built));
             probes.push(probe_row(&solver, case));
-            gauges.push(gauge_row(&solver.kernel, &solver.particles, case, &built, t));
+            gauges.push(gauge_row(
+                &solver.kernel,
+                &solver.particles,
+                case,
+                &built,
+                t,
+            ));
             bodies.push(body_row(&solver.particles, &built, t));
             for ((_, k), table) in phase_ids.iter().zip(phase_tables.iter_mut()) {
                 let st = phase_diagnostics::phase_stats(

@@ -243,10 +243,7 @@ pub fn read_motion_file(path: &std::path::Path) -> Result<Vec<(f64, f64)>, Strin
         }
     }
     if out.len() < 2 {
-        return Err(format!(
-            "{}: fewer than two (t, x) samples",
-            path.display()
-        ));
+        return Err(format!("{}: fewer than two (t, x) samples", path.display()));
     }
     Ok(out)
 }
