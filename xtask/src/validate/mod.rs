@@ -86,14 +86,14 @@ pub const CASES: &[ValidationCase] = &[
     ValidationCase {
         name: "regular-waves-flume",
         description: "linear regular waves: heights at 1, 1.5, 2 L; damping-zone reflection",
-        coarsen: COARSEN,
+        coarsen: 2.5,
         default: true,
         run: waves::run_regular,
     },
     ValidationCase {
         name: "cnoidal-beach-1in35",
         description: "cnoidal waves on a 1:35 beach (the paper's problem 3)",
-        coarsen: COARSEN,
+        coarsen: 2.5,
         default: true,
         run: waves::run_cnoidal,
     },

@@ -193,11 +193,16 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
         })
         .collect::<Result<_>>()?;
     let t_windows_end = windows.iter().map(|w| w.2).fold(0.0, f64::max);
-    if !ctx.full {
-        // the coarse run stops at the end of the last window; the reflection is a --full figure
-        let end = (t_windows_end + 0.05).min(case.time.end);
-        case = apply_overrides(&case, &[format!("time.end={end}")]).map_err(|e| anyhow!("{e}"))?;
-    }
+    // the case file stops at the end of the last window; the --full run goes on until waves
+    // reflected in the damping zone have come back to the 1.5 L gauge (and beyond) and six more
+    // periods have passed, for the reflection coefficient
+    let t_reflected = windows[1].3 + 2.0 * period;
+    let end = if ctx.full {
+        case.time.end.max(t_reflected + 6.0 * period)
+    } else {
+        case.time.end.min(t_windows_end + 0.05)
+    };
+    case = apply_overrides(&case, &[format!("time.end={end}")]).map_err(|e| anyhow!("{e}"))?;
     let report = run_waves(ctx, &case)?;
     let t = column(&report.gauges, "t")?;
     let mut out = Outcome {
@@ -244,7 +249,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
         w.k, w.length, w.kd, w.celerity, w.group_velocity, w.height_to_stroke, h_target / w.height_to_stroke, w.ursell(h_target, depth)
     ));
     // reflection left by the damping zone: two-gauge method over the late part of the run
-    let late0 = windows.iter().map(|w| w.3).fold(0.0, f64::max) + 2.0 * period;
+    let late0 = t_reflected;
     let end = report.summary.simulated_time_s;
     if let (Ok(x1), Ok(x2)) = (gauge_x(&case, "g15L"), gauge_x(&case, "g175L")) {
         let n_per = ((end - late0) / period).floor();
@@ -264,7 +269,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
                 "Reflection: over t ∈ [{late0:.2}, {t1:.2}] s, after waves reflected in the damping zone have returned, the two-gauge method (Goda & Suzuki 1976) at x = {x1:.3} and {x2:.3} m gives incident H_I = {hi:.4} m, reflected H_R = {hr:.4} m, K_r = {kr:.3}."
             ));
         } else {
-            out.notes.push("Reflection not measured at this resolution: the coarse run stops at the end of the height windows (`--full` runs on and measures it).".into());
+            out.notes.push("Reflection not measured in this run: it stops at the end of the height windows (the `--full` run goes on and measures it).".into());
         }
     }
     let eta_sponge = column(&report.gauges, "sponge_eta").ok();
@@ -331,6 +336,16 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
     let cw =
         CnoidalWave::new(height, period, depth, g).ok_or_else(|| anyhow!("no cnoidal wave"))?;
     let xp = paddle.x;
+    let toe = gauge_x(case, "toe")?;
+    // the coarse (CI) run stops after four periods at the toe; the case file's end time gives
+    // the gauges up the slope their windows too
+    let toe_end = ramp_periods * period + (toe - xp) / cw.celerity + 5.0 * period + 0.05;
+    let case = &if ctx.full {
+        case.clone()
+    } else {
+        let end = case.time.end.min(toe_end);
+        apply_overrides(case, &[format!("time.end={end}")]).map_err(|e| anyhow!("{e}"))?
+    };
     let report = run_waves(ctx, case)?;
     let t = column(&report.gauges, "t")?;
     let end = report.summary.simulated_time_s;
@@ -338,15 +353,33 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
         summary: Some(report.summary.clone()),
         ..Default::default()
     };
-    // window of a gauge: from the arrival of the first ramped wave (at the cnoidal celerity
-    // over the flat part, an upper bound of the speed on the slope) + one period, to the end
+    // window of a gauge: from the arrival of the first ramped wave + one period, to the end
+    // in whole periods; the wave travels at the cnoidal celerity over the flat bed and at the
+    // shallow-water speed √(g(h + H/2)) of the local still-water depth h up the slope
+    let (bed_x, bed_z) = slope(case);
+    let arrival = |x: f64| {
+        let n = 400;
+        let mut t = 0.0;
+        for i in 0..n {
+            let xi = xp + (x - xp) * (i as f64 + 0.5) / n as f64;
+            let h = depth - (interp_bed(&bed_x, &bed_z, xi) - bed_z[0]);
+            let c = if h >= depth - 1e-9 {
+                cw.celerity
+            } else {
+                (g * (h.max(0.0) + 0.5 * height)).sqrt()
+            };
+            t += (x - xp) / n as f64 / c;
+        }
+        t
+    };
     let window = |x: f64| {
-        let ta = ramp_periods * period + (x - xp) / cw.celerity + period;
+        let ta = ramp_periods * period + arrival(x) + period;
         let n = ((end - ta) / period).floor().max(0.0);
         (ta, ta + n * period)
     };
-    let toe = gauge_x(case, "toe")?;
-    let (ta, tb) = window(toe);
+    // the toe: four periods, at every resolution
+    let (ta, _) = window(toe);
+    let tb = ta + 4.0 * period;
     let eta_toe = column(&report.gauges, "toe_eta")?;
     let st = wave_stats(&t, &eta_toe, ta, tb);
     let err = 100.0 * (st.height / height - 1.0);
@@ -362,7 +395,7 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
         .push(Metric::new("toe_height_error", err, "%", 0, "reported"));
     out.checks.push(Check::new(
         format!("toe (x = {toe} m): H = {:.4} m, {err:+.1} % of {height} m over t ∈ [{ta:.2}, {tb:.2}] s ({} waves), within ±{bound} %", st.height, st.waves),
-        err.abs() <= bound && st.waves >= 2,
+        err.abs() <= bound && st.waves >= 3 && tb <= end,
     ));
     // along the slope
     let mut profile = CsvTable::new(&[
@@ -374,7 +407,6 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
         "trough",
         "waves",
     ]);
-    let (bed_x, bed_z) = slope(case);
     let mut hx = Vec::new();
     let (mut sx, mut cx, mut tx) = (Vec::new(), Vec::new(), Vec::new());
     let mut best = (f64::NEG_INFINITY, f64::NAN);
