@@ -1,14 +1,17 @@
 //! Boundaries: wall particles generated from geometry (tanks, straight walls, polylines, so
 //! slopes and beaches come for free) for the dynamic boundary condition of Dalrymple & Knio
 //! (2001) and Crespo, Gómez-Gesteira & Dalrymple (2007), and the prescribed motion of rigid
-//! boundary bodies: piston wave makers ([`wavemaker`]) and towed bodies ([`bodies`]).
+//! boundary bodies: piston wave makers ([`wavemaker`]), oil booms ([`boom`]) and towed bodies
+//! ([`bodies`]).
 
 #![warn(missing_docs)]
 
 pub mod bodies;
+pub mod boom;
 pub mod walls;
 pub mod wavemaker;
 
 pub use bodies::{BodyLaw, RigidBodies};
+pub use boom::Boom;
 pub use walls::{tank, WallDistance, WallLine, WallParticle, WallSet};
 pub use wavemaker::{Hermite, PaddleLaw};

@@ -73,7 +73,7 @@ pub const CASES: &[ValidationCase] = &[
         name: "oil-plume-0.8",
         description: "oil plume rising in still water against Batchelor's law",
         coarsen: 3.0,
-        default: false,
+        default: true,
         run: oil_plume::run_case,
     },
     ValidationCase {
