@@ -133,7 +133,10 @@ mod tests {
             // about its area (0.9 × 0.25 m) / dx², the whole body being within 3 layers
             let n = ps.len() as f64;
             let area = 0.9 * 0.25 / (dx * dx);
-            assert!(n > 0.7 * area && n < 1.3 * area, "{angle}°: {n} particles, area {area}");
+            assert!(
+                n > 0.7 * area && n < 1.3 * area,
+                "{angle}°: {n} particles, area {area}"
+            );
             // no two closer than dx/2
             for (i, p) in ps.iter().enumerate() {
                 for q in &ps[i + 1..] {

@@ -131,6 +131,14 @@ pub fn goda_suzuki(
     (ar / ai, 2.0 * ai, 2.0 * ar)
 }
 
+fn first_paddle(case: &Case) -> Result<sph_cli::case::Paddle> {
+    case.geometry
+        .paddles
+        .first()
+        .cloned()
+        .ok_or_else(|| anyhow!("the case has no paddle"))
+}
+
 fn gauge_x(case: &Case, name: &str) -> Result<f64> {
     case.output
         .gauges
@@ -155,12 +163,7 @@ fn run_waves(ctx: &Ctx, case: &Case) -> Result<RunReport> {
 /// `regular-waves-flume`.
 pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
     let mut case = ctx.case.clone();
-    let paddle = case
-        .geometry
-        .paddles
-        .first()
-        .ok_or_else(|| anyhow!("no paddle"))?
-        .clone();
+    let paddle = first_paddle(&case)?;
     let Motion::Regular {
         height,
         period,
@@ -317,12 +320,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
 /// `cnoidal-beach-1in35`.
 pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
-    let paddle = case
-        .geometry
-        .paddles
-        .first()
-        .ok_or_else(|| anyhow!("no paddle"))?
-        .clone();
+    let paddle = first_paddle(case)?;
     let Motion::Cnoidal {
         height,
         period,
@@ -429,11 +427,11 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
             sx.push((gg.x, s.mean));
             cx.push((gg.x, s.crest));
             tx.push((gg.x, s.trough));
-            if gg.x >= toe && s.height > best.0 {
+            if gg.x >= toe && s.waves >= 2 && s.height > best.0 {
                 best = (s.height, gg.x);
             }
         }
-        if ["d030", "d020", "d015", "d010"].contains(&gg.name.as_str()) {
+        if ctx.full && ["d030", "d020", "d015", "d010"].contains(&gg.name.as_str()) {
             out.metrics.push(Metric::new(
                 &format!("{}_height", gg.name),
                 s.height,
@@ -453,17 +451,21 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
     profile.write(&ctx.dir.join("slope_profile.csv"))?;
     let xb = best.1;
     let db = depth - (interp_bed(&bed_x, &bed_z, xb) - bed_z[0]);
-    out.metrics.push(Metric::new(
-        "breaking_x",
-        xb,
-        "m",
-        1,
-        "reported: the gauge of the largest height on the slope",
-    ));
-    out.metrics
-        .push(Metric::new("breaking_depth", db, "m", 2, "reported"));
-    out.metrics
-        .push(Metric::new("breaking_height", best.0, "m", 3, "reported"));
+    if ctx.full {
+        out.metrics.push(Metric::new(
+            "breaking_x",
+            xb,
+            "m",
+            1,
+            "reported: the gauge of the largest height on the slope",
+        ));
+        out.metrics
+            .push(Metric::new("breaking_depth", db, "m", 2, "reported"));
+        out.metrics
+            .push(Metric::new("breaking_height", best.0, "m", 3, "reported"));
+    } else {
+        out.notes.push("The coarse run stops after the toe's window, before the waves have run up the slope for long: the slope profile and the breaking point are `--full` figures (those below are from the part of the slope the coarse run covers).".into());
+    }
     out.notes.push(format!(
         "Cnoidal wave (first order): m = {:.6}, λ = {:.3} m, c = {:.3} m/s, trough {:.4} m; Ursell number {:.1}. \
          Gauge windows open at T_ramp + (x − x_p)/c + T and run to the end in whole periods. Breaking is taken where the wave height along the slope peaks \

@@ -5,7 +5,7 @@ use crate::case::{
     Block, BoundaryModel, Case, DensityDiffusionModel, Paddle, Slip, ViscosityModel, Wall,
 };
 use nalgebra::Point2;
-use sph_boundaries::{tank, BodyLaw, RigidBodies, WallLine, WallSet};
+use sph_boundaries::{tank, BodyLaw, RigidBodies, WallLine, WallParticle, WallSet};
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
@@ -338,20 +338,21 @@ pub fn build(case: &Case) -> Built {
             normal: (0.0, 0.0),
         });
     }
+    let boundary = |w: &WallParticle, body: u16| NewParticle {
+        x: w.pos.x,
+        z: w.pos.y,
+        vx: 0.0,
+        vz: 0.0,
+        rho: rho_ref,
+        mass: rho_ref * dx * dx,
+        phase: 0,
+        kind: Kind::Boundary,
+        flags: if w.free_slip { flags::FREE_SLIP } else { 0 },
+        body,
+        normal: (w.normal.x, w.normal.y),
+    };
     for w in walls.particles(dx, layers) {
-        ps.push(NewParticle {
-            x: w.pos.x,
-            z: w.pos.y,
-            vx: 0.0,
-            vz: 0.0,
-            rho: rho_ref,
-            mass: rho_ref * dx * dx,
-            phase: 0,
-            kind: Kind::Boundary,
-            flags: if w.free_slip { flags::FREE_SLIP } else { 0 },
-            body: FIXED_BODY,
-            normal: (w.normal.x, w.normal.y),
-        });
+        ps.push(boundary(&w, FIXED_BODY));
     }
     let mut bodies = Vec::new();
     for (k, paddle) in case.geometry.paddles.iter().enumerate() {
@@ -370,19 +371,7 @@ pub fn build(case: &Case) -> Built {
                 face.push(ps.len() as u32);
                 face_normals.push((w.normal.x, w.normal.y));
             }
-            ps.push(NewParticle {
-                x: w.pos.x,
-                z: w.pos.y,
-                vx: 0.0,
-                vz: 0.0,
-                rho: rho_ref,
-                mass: rho_ref * dx * dx,
-                phase: 0,
-                kind: Kind::Boundary,
-                flags: 0,
-                body,
-                normal: (w.normal.x, w.normal.y),
-            });
+            ps.push(boundary(&w, body));
         }
         bodies.push(BuiltBody {
             name: paddle.name.clone(),
