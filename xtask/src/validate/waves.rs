@@ -468,9 +468,9 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
     }
     out.notes.push(format!(
         "Cnoidal wave (first order): m = {:.6}, λ = {:.3} m, c = {:.3} m/s, trough {:.4} m; Ursell number {:.1}. \
-         Gauge windows open at T_ramp + (x − x_p)/c + T and run to the end in whole periods. Breaking is taken where the wave height along the slope peaks \
+         Gauge windows open one period after the first ramped wave can arrive (the cnoidal celerity over the flat bed, √(g(h + H/2)) up the slope) and run to the end in whole periods (four periods at the toe). Breaking is taken where the wave height along the slope peaks \
          (gauges every 0.5 m): x = {xb:.2} m, still-water depth {db:.3} m, H = {:.3} m, H/d = {:.2}. \
-         Ting & Kirby's spilling breaker (their H = 0.125 m, d = 0.4 m, T = 2 s, 1:35) broke at a depth of about 0.2 m; no tabulated data are shipped, so this is reported, not tested.",
+         Ting & Kirby (1994) report their spilling breaker (H = 0.125 m, d = 0.4 m, T = 2 s, 1:35) breaking near a still-water depth of 0.2 m; no tabulated data are shipped, so this is reported, not tested.",
         cw.m, cw.length, cw.celerity, cw.trough, height * cw.length.powi(2) / depth.powi(3), best.0, best.0 / db
     ));
     line_plot(
