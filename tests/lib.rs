@@ -330,7 +330,7 @@ pub fn compare_outputs(a: &Path, b: &Path) -> (Vec<String>, usize) {
         "particles.pvd".to_string(),
     ];
     // the wave outputs, where a case has gauges or moving bodies
-    for extra in ["gauges.csv", "bodies.csv"] {
+    for extra in ["gauges.csv", "bodies.csv", "oil.csv"] {
         let (ia, ib) = (a.join(extra).exists(), b.join(extra).exists());
         if ia != ib {
             problems.push(format!(

@@ -27,6 +27,8 @@ pub struct CheckReport {
     pub memory_bytes: f64,
     /// Each paddle's name, particle count and derived wave parameters.
     pub paddles: Vec<(String, usize, crate::sim::waves::WaveInfo)>,
+    /// Each boom's name, particle count and lowest skirt point (m).
+    pub booms: Vec<(String, usize, f64)>,
 }
 
 /// Builds the case and evaluates the first time step.
@@ -71,6 +73,15 @@ pub fn check(case: &Case) -> CheckReport {
                 b.wave.clone().map(|w| (b.name.clone(), count, w))
             })
             .collect(),
+        booms: built
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(k, b)| {
+                let count = ps.body.iter().filter(|&&x| x as usize == k + 1).count();
+                b.boom.map(|m| (b.name.clone(), count, m.skirt_bottom()))
+            })
+            .collect(),
     }
 }
 
@@ -103,6 +114,12 @@ impl CheckReport {
         for (name, count, w) in &self.paddles {
             s.push_str(&w.render(name));
             let _ = writeln!(s, "            {count} boundary particles");
+        }
+        for (name, count, bottom) in &self.booms {
+            let _ = writeln!(
+                s,
+                "boom        {name}: {count} boundary particles, lowest skirt point z = {bottom:.4} m"
+            );
         }
         let _ = writeln!(s, "dt (first)  {:.4e} s", self.dt0);
         let _ = writeln!(

@@ -5,7 +5,10 @@
 //! lattice column above the particle (half of its own cell for a fluid particle), and
 //! ρ = ρ0_k (1 + P_h/B_k)^{1/γ}. A wall particle below the lowest fluid of its column adds the
 //! water column between (ρ0 of phase 0); a wall particle beside the fluid (no fluid in its
-//! column) takes the column of the nearest one holding fluid.
+//! column) takes the column of the nearest one holding fluid; a wall particle with fluid only
+//! below it in its own column (the skirt of a boom standing in the water) takes the nearest
+//! column that holds fluid above it, so a submerged body starts at the pressure of the water
+//! around it.
 
 use crate::params::Params;
 use crate::particles::{Kind, Particles};
@@ -51,28 +54,47 @@ pub fn hydrostatic_pressure(ps: &Particles, params: &Params, x_origin: f64) -> V
                 }
             };
             let zi = ps.z[i];
-            let mut p = 0.0;
-            let mut lowest = f64::INFINITY;
-            for &(zf, w) in column {
-                if zf > zi + 1e-9 * dx {
-                    p += w;
-                    lowest = zf;
-                } else if ps.kind[i] == Kind::Fluid && (zf - zi).abs() <= 1e-9 * dx {
-                    p += 0.5 * w;
-                    lowest = f64::INFINITY;
-                    break;
-                } else {
-                    break;
+            let fluid = ps.kind[i] == Kind::Fluid;
+            let (mut p, mut lowest) = column_sum(column, zi, fluid, dx);
+            if !fluid && p == 0.0 && !lowest.is_finite() && columns.contains_key(&c) {
+                // nothing above it in its own column: the nearest column with fluid above it
+                let mut near: Vec<&i64> = keys
+                    .iter()
+                    .filter(|k| columns[k].first().is_some_and(|&(z, _)| z > zi + 1e-9 * dx))
+                    .collect();
+                near.sort_by_key(|&&k| ((k - c).abs(), k));
+                if let Some(&&k) = near.first() {
+                    (p, lowest) = column_sum(&columns[&k], zi, false, dx);
                 }
             }
             if ps.kind[i] == Kind::Boundary && lowest.is_finite() {
-                // wall material between the lowest fluid cell's bottom and this particle
                 let gap = (lowest - 0.5 * dx - zi).max(0.0);
                 p += rho_w * g * gap;
             }
             p
         })
         .collect()
+}
+
+/// The weight of the column's fluid above `zi` (half its own cell for a fluid particle at
+/// `zi`), and the lowest fluid z counted (infinite if none or if the particle is in the
+/// column).
+fn column_sum(column: &[(f64, f64)], zi: f64, fluid: bool, dx: f64) -> (f64, f64) {
+    let mut p = 0.0;
+    let mut lowest = f64::INFINITY;
+    for &(zf, w) in column {
+        if zf > zi + 1e-9 * dx {
+            p += w;
+            lowest = zf;
+        } else if fluid && (zf - zi).abs() <= 1e-9 * dx {
+            p += 0.5 * w;
+            lowest = f64::INFINITY;
+            break;
+        } else {
+            break;
+        }
+    }
+    (p, lowest)
 }
 
 /// Sets every particle's density to the hydrostatic value of its depth (walls: phase 0's EOS).

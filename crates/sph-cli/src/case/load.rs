@@ -680,6 +680,20 @@ mod tests {
             x0: 0.1,
             x1: 0.2,
         });
+        c.geometry.booms.push(BoomSpec {
+            name: "b".into(),
+            x: 0.1,
+            waterline: Some(0.1),
+            freeboard: 0.1,
+            draught: 0.1,
+            thickness: 0.1,
+            angle: 0.0,
+            motion: BoomMotion::Towed { speed: 0.1 },
+        });
+        c.output.gates.push(Gate {
+            name: "gate".into(),
+            x: 0.1,
+        });
         let names = crate::case::overrides::dotted_names(&c);
         assert!(names.len() > 40, "{names:?}");
         for (path, _) in names {

@@ -297,6 +297,53 @@ pub struct Geometry {
     /// Damping zones (sponge layers) that relax the fluid velocity to zero; default none.
     #[serde(default)]
     pub damping: Vec<Damping>,
+    /// Oil booms; default none.
+    #[serde(default)]
+    pub booms: Vec<BoomSpec>,
+}
+
+/// An oil boom: a rigid barrier of boundary particles (`docs/boom.md`: geometry and the sign
+/// of the skirt angle). The defaults are fixed lengths, the same at every resolution.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoomSpec {
+    /// Name, used for the columns of `bodies.csv` and `oil.csv`; default "boom".
+    #[serde(default = "default_boom_name")]
+    pub name: String,
+    /// x of the middle of the boom at the waterline (m).
+    pub x: f64,
+    /// Still-water level at the boom (m); default: the top of the fluid blocks.
+    #[serde(default)]
+    pub waterline: Option<f64>,
+    /// Height above the waterline (m); default 0.3.
+    #[serde(default = "default_freeboard")]
+    pub freeboard: f64,
+    /// Skirt depth below the waterline, along the skirt (m); default 0.6.
+    #[serde(default = "default_draught")]
+    pub draught: f64,
+    /// Thickness (m); default 0.25.
+    #[serde(default = "default_boom_thickness")]
+    pub thickness: f64,
+    /// Skirt angle θ (degrees), positive turning the skirt's lower edge towards +x; default 0.
+    #[serde(default)]
+    pub angle: f64,
+    /// Motion; default Fixed.
+    #[serde(default)]
+    pub motion: BoomMotion,
+}
+
+/// How a boom moves.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub enum BoomMotion {
+    /// At rest (default).
+    #[default]
+    Fixed,
+    /// Towed at a constant horizontal speed (m/s; positive towards +x) from t = 0.
+    Towed {
+        /// Speed (m/s).
+        speed: f64,
+    },
 }
 
 /// A piston wave maker: a vertical wall of boundary particles whose face is at x at rest, with
@@ -446,6 +493,20 @@ pub struct Output {
     /// Run-up gauges (highest fluid point over an x range, in `gauges.csv`); default none.
     #[serde(default)]
     pub runup: Vec<Runup>,
+    /// Oil gates: the share of oil beyond an x, in `oil.csv` (every boom is a gate too);
+    /// default none.
+    #[serde(default)]
+    pub gates: Vec<Gate>,
+}
+
+/// An oil gate: the share of the oil (every phase but the first) beyond x.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Gate {
+    /// Column prefix in `oil.csv`.
+    pub name: String,
+    /// x (m).
+    pub x: f64,
 }
 
 /// A free-surface gauge: the elevation above the still-water level of the highest point on
@@ -531,4 +592,16 @@ fn default_seed() -> u64 {
 }
 fn default_damping_rate() -> f64 {
     10.0
+}
+fn default_boom_name() -> String {
+    "boom".to_string()
+}
+fn default_freeboard() -> f64 {
+    0.3
+}
+fn default_draught() -> f64 {
+    0.6
+}
+fn default_boom_thickness() -> f64 {
+    0.25
 }

@@ -625,7 +625,109 @@ pub fn validate(case: &Case) -> Vec<FieldError> {
     }
 
     check_waves(&mut c, case, walls_box, tol);
+    check_booms(&mut c, case, walls_box, tol);
     c.errors
+}
+
+/// The booms and the oil gates.
+fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) {
+    let f = &case.fluid;
+    let layers = case
+        .geometry
+        .layers
+        .unwrap_or(match case.geometry.boundary {
+            super::schema::BoundaryModel::Dynamic => {
+                (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32
+            }
+            super::schema::BoundaryModel::Repulsive => 1,
+        });
+    let inside_x = |x: f64| walls_box.is_none_or(|w| x >= w.x0 - tol && x <= w.x1 + tol);
+    let mut names: HashMap<&str, String> = HashMap::new();
+    for (i, b) in case.geometry.booms.iter().enumerate() {
+        let base = format!("geometry.booms.{i}");
+        if let Some(other) = names.get(b.name.as_str()) {
+            c.err(
+                format!("{base}.name"),
+                format!(
+                    "expected a unique boom name, found {:?}, the name of {other} too",
+                    b.name
+                ),
+            );
+        }
+        names.insert(&b.name, base.clone());
+        if c.finite(&format!("{base}.x"), b.x, "a boom position x (m)") && !inside_x(b.x) {
+            c.err(
+                format!("{base}.x"),
+                format!(
+                    "expected a boom inside the walls' x range, found {}",
+                    num(b.x)
+                ),
+            );
+        }
+        if let Some(w) = b.waterline {
+            c.finite(&format!("{base}.waterline"), w, "a waterline z (m)");
+        }
+        c.positive(
+            &format!("{base}.freeboard"),
+            b.freeboard,
+            "a freeboard > 0 (m)",
+        );
+        c.positive(&format!("{base}.draught"), b.draught, "a draught > 0 (m)");
+        if c.positive(
+            &format!("{base}.thickness"),
+            b.thickness,
+            "a thickness > 0 (m)",
+        ) {
+            let need = layers as f64 * f.dx;
+            if b.thickness < need * (1.0 - 1e-9) {
+                c.err(
+                    format!("{base}.thickness"),
+                    format!(
+                        "expected a boom at least as thick as the {layers} wall layers the kernel needs ({} m at dx = {} m), so that oil cannot tunnel through it; found {} m",
+                        num(need), num(f.dx), num(b.thickness)
+                    ),
+                );
+            }
+        }
+        if !(b.angle.is_finite() && b.angle.abs() < 90.0) {
+            c.err(
+                format!("{base}.angle"),
+                format!(
+                    "expected a skirt angle in (−90, 90) degrees, found {}",
+                    num(b.angle)
+                ),
+            );
+        }
+        if let super::schema::BoomMotion::Towed { speed } = b.motion {
+            c.finite(
+                &format!("{base}.motion.speed"),
+                speed,
+                "a towing speed (m/s)",
+            );
+        }
+    }
+    for (i, g) in case.output.gates.iter().enumerate() {
+        let base = format!("output.gates.{i}");
+        if g.name.is_empty() {
+            c.err(
+                format!("{base}.name"),
+                "expected a non-empty gate name, found \"\"",
+            );
+        } else if let Some(other) = names.get(g.name.as_str()) {
+            c.err(format!("{base}.name"), format!("expected a unique gate name (booms are gates too), found {:?}, the name of {other} too", g.name));
+        } else {
+            names.insert(&g.name, base.clone());
+        }
+        if c.finite(&format!("{base}.x"), g.x, "a gate position x (m)") && !inside_x(g.x) {
+            c.err(
+                format!("{base}.x"),
+                format!(
+                    "expected a gate inside the walls' x range, found {}",
+                    num(g.x)
+                ),
+            );
+        }
+    }
 }
 
 /// The paddles, damping zones and gauges.
@@ -899,6 +1001,7 @@ mod tests {
                 layers: None,
                 paddles: vec![],
                 damping: vec![],
+                booms: vec![],
             },
             time: Time {
                 end: 1.0,
@@ -930,6 +1033,48 @@ mod tests {
 
     fn block(case: &mut Case, i: usize) -> &mut Block {
         &mut case.fluid.blocks[i]
+    }
+
+    #[test]
+    fn boom_fields_are_checked() {
+        let mut c = dam();
+        let boom = BoomSpec {
+            name: "b".into(),
+            x: 0.8,
+            waterline: None,
+            freeboard: 0.05,
+            draught: 0.1,
+            thickness: 0.03,
+            angle: 30.0,
+            motion: BoomMotion::Fixed,
+        };
+        assert!(validate(&Case {
+            geometry: Geometry {
+                booms: vec![boom.clone()],
+                ..c.geometry.clone()
+            },
+            ..c.clone()
+        })
+        .is_empty());
+        c.geometry.booms.push(BoomSpec {
+            thickness: 0.01,
+            angle: 95.0,
+            ..boom.clone()
+        });
+        c.output.gates.push(Gate {
+            name: "b".into(),
+            x: 7.0,
+        });
+        let p = paths(&c);
+        for want in [
+            "geometry.booms.0.thickness",
+            "geometry.booms.0.angle",
+            "output.gates.0.name",
+            "output.gates.0.x",
+        ] {
+            assert!(p.iter().any(|q| q == want), "no error at {want}: {p:?}");
+        }
+        assert!(validate(&c).iter().any(|e| e.message.contains("tunnel")));
     }
 
     #[test]

@@ -2,10 +2,11 @@
 
 use super::waves::{paddle_law, WaveInfo};
 use crate::case::{
-    Block, BoundaryModel, Case, DensityDiffusionModel, Paddle, Slip, ViscosityModel, Wall,
+    Block, BoomMotion, BoomSpec, BoundaryModel, Case, DensityDiffusionModel, Paddle, Slip,
+    ViscosityModel, Wall,
 };
 use nalgebra::Point2;
-use sph_boundaries::{tank, BodyLaw, RigidBodies, WallLine, WallParticle, WallSet};
+use sph_boundaries::{tank, BodyLaw, Boom, RigidBodies, WallLine, WallParticle, WallSet};
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
@@ -26,6 +27,10 @@ pub struct BuiltBody {
     pub face: Vec<u32>,
     /// Face normal (into the fluid) of each face particle.
     pub face_normals: Vec<(f64, f64)>,
+    /// Reference point of the moment at rest (m): a paddle's bottom, a boom's waterline point.
+    pub pivot: (f64, f64),
+    /// The boom's shape at rest, for booms.
+    pub boom: Option<Boom>,
 }
 
 /// Everything a run needs, derived from a case.
@@ -65,13 +70,29 @@ pub fn paddle_extent(case: &Case, paddle: &Paddle) -> (f64, f64) {
 /// The still-water depth in front of a paddle (m): its `depth`, else the top of the fluid
 /// blocks minus the paddle's bottom.
 pub fn paddle_depth(case: &Case, paddle: &Paddle) -> f64 {
-    let top = case
-        .fluid
+    let top = blocks_top(case);
+    paddle.depth.unwrap_or(top - paddle_extent(case, paddle).0)
+}
+
+/// The top of the fluid blocks (m): the still-water level of the case as written.
+pub fn blocks_top(case: &Case) -> f64 {
+    case.fluid
         .blocks
         .iter()
         .map(|b| block_bbox(b).3)
-        .fold(f64::NEG_INFINITY, f64::max);
-    paddle.depth.unwrap_or(top - paddle_extent(case, paddle).0)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The boom of a case's boom entry, at rest.
+pub fn boom_of(case: &Case, spec: &BoomSpec) -> Boom {
+    Boom {
+        x: spec.x,
+        waterline: spec.waterline.unwrap_or_else(|| blocks_top(case)),
+        freeboard: spec.freeboard,
+        draught: spec.draught,
+        thickness: spec.thickness,
+        angle_deg: spec.angle,
+    }
 }
 
 /// |g| of a case (m/s²).
@@ -234,6 +255,12 @@ pub fn build(case: &Case) -> Built {
     let (wx0, wz0, wx1, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
     let mut all_lines = wall_lines(case);
     all_lines.extend(case.geometry.paddles.iter().map(|p| paddle_line(case, p)));
+    all_lines.extend(
+        case.geometry
+            .booms
+            .iter()
+            .map(|b| boom_of(case, b).wall_line()),
+    );
     let fluid_walls = WallSet::new(all_lines);
     let origin = (wx0, wz0);
     let layers = case
@@ -379,6 +406,34 @@ pub fn build(case: &Case) -> Built {
             wave: Some(info),
             face,
             face_normals,
+            pivot: (paddle.x, z0),
+            boom: None,
+        });
+    }
+    for spec in &case.geometry.booms {
+        let body = (bodies.len() + 1) as u16;
+        let boom = boom_of(case, spec);
+        let outline = WallSet::new(vec![boom.wall_line()]);
+        let mut face = Vec::new();
+        let mut face_normals = Vec::new();
+        for w in boom.particles(dx, layers) {
+            if outline.query(w.pos).is_some_and(|q| q.distance < dx) {
+                face.push(ps.len() as u32);
+                face_normals.push((w.normal.x, w.normal.y));
+            }
+            ps.push(boundary(&w, body));
+        }
+        bodies.push(BuiltBody {
+            name: spec.name.clone(),
+            law: match spec.motion {
+                BoomMotion::Fixed => BodyLaw::Fixed,
+                BoomMotion::Towed { speed } => BodyLaw::Towed { vx: speed, vz: 0.0 },
+            },
+            wave: None,
+            face,
+            face_normals,
+            pivot: (boom.x, boom.waterline),
+            boom: Some(boom),
         });
     }
     let motion = RigidBodies {

@@ -41,6 +41,8 @@ pub struct Checkpoint {
     pub gauges: CsvTable,
     /// Body samples so far.
     pub bodies: CsvTable,
+    /// Oil-gate samples so far.
+    pub oil: CsvTable,
     /// Per-phase statistics so far (one table per `output.phases` entry).
     pub phase_tables: Vec<CsvTable>,
     /// VTU files so far (time, relative path).
@@ -69,6 +71,8 @@ struct Header {
     gauges: StoredTable,
     #[serde(default)]
     bodies: StoredTable,
+    #[serde(default)]
+    oil: StoredTable,
 }
 
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
@@ -113,6 +117,7 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
             .collect(),
         gauges: (c.gauges.header().to_vec(), rows_out(c.gauges.rows())),
         bodies: (c.bodies.header().to_vec(), rows_out(c.bodies.rows())),
+        oil: (c.oil.header().to_vec(), rows_out(c.oil.rows())),
     };
     let hj = serde_json::to_vec(&header)?;
     let mut out = Vec::with_capacity(hj.len() + ps.len() * 100 + 64);
@@ -225,6 +230,7 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         probes,
         gauges: table_in(&header.gauges.0, header.gauges.1),
         bodies: table_in(&header.bodies.0, header.bodies.1),
+        oil: table_in(&header.oil.0, header.oil.1),
         pvd_entries: header.pvd,
         phase_tables,
     })

@@ -11,7 +11,13 @@
 //! Force on a body: F = −Σ_b P_b Δx n_b over the body's face layer (its boundary particles
 //! within Δx of the face, n_b the face normal into the fluid), per unit width (N/m): the
 //! pressure of the dynamic boundary particles acting on the face they stand for. It includes
-//! the hydrostatic part.
+//! the hydrostatic part. The moment (N·m/m, counter-clockwise positive) is taken about the
+//! body's pivot (a paddle's bottom, a boom's waterline point), moving with the body.
+//!
+//! Oil (every phase but the first) at the gates (`output.gates` and every boom's x, moving with
+//! a towed boom): the share of the oil mass beyond the gate (%), the number of oil particles
+//! beyond it, and for a boom the number of oil particles inside its outline (tunnelling, which
+//! must stay zero).
 
 use super::build::Built;
 use super::probes::ProbeIndex;
@@ -35,11 +41,77 @@ pub fn gauge_header(case: &Case) -> Vec<String> {
 pub fn body_header(built: &Built) -> Vec<String> {
     let mut h = vec!["t".to_string()];
     for b in &built.bodies {
-        for q in ["x", "u", "fx", "fz"] {
+        for q in ["x", "u", "fx", "fz", "moment"] {
             h.push(format!("{}_{q}", b.name));
         }
     }
     h
+}
+
+/// The oil gates of a case: (name, x at rest, the boom if the gate is a boom's, its body).
+pub fn gates(case: &Case, built: &Built) -> Vec<(String, f64, Option<usize>)> {
+    let mut g: Vec<(String, f64, Option<usize>)> = case
+        .output
+        .gates
+        .iter()
+        .map(|g| (g.name.clone(), g.x, None))
+        .collect();
+    for (k, b) in built.bodies.iter().enumerate() {
+        if let Some(boom) = &b.boom {
+            g.push((b.name.clone(), boom.x, Some(k)));
+        }
+    }
+    g
+}
+
+/// Column names of `oil.csv` (only `t` when the case has no oil or no gate).
+pub fn oil_header(case: &Case, built: &Built) -> Vec<String> {
+    let mut h = vec!["t".to_string()];
+    if case.fluid.phases.len() < 2 {
+        return h;
+    }
+    for (name, _, boom) in gates(case, built) {
+        h.push(format!("{name}_passed_percent"));
+        h.push(format!("{name}_passed_count"));
+        if boom.is_some() {
+            h.push(format!("{name}_inside_count"));
+        }
+    }
+    h
+}
+
+/// One row of `oil.csv`.
+pub fn oil_row(ps: &Particles, case: &Case, built: &Built, t: f64) -> Vec<f64> {
+    let mut row = vec![t];
+    if case.fluid.phases.len() < 2 {
+        return row;
+    }
+    let oil: Vec<usize> = (0..ps.len())
+        .filter(|&i| ps.kind[i] == Kind::Fluid && ps.phase[i] > 0)
+        .collect();
+    let total: f64 = oil.iter().map(|&i| ps.mass[i]).sum();
+    for (_, x, boom) in gates(case, built) {
+        let shift = boom.map_or(0.0, |k| built.bodies[k].law.at(t)[0]);
+        let xg = x + shift;
+        let beyond: Vec<usize> = oil.iter().copied().filter(|&i| ps.x[i] > xg).collect();
+        let m: f64 = beyond.iter().map(|&i| ps.mass[i]).sum();
+        row.push(if total > 0.0 {
+            100.0 * m / total
+        } else {
+            f64::NAN
+        });
+        row.push(beyond.len() as f64);
+        if let Some(k) = boom {
+            let b = built.bodies[k].boom.expect("a boom body");
+            let [dx, dz, _, _] = built.bodies[k].law.at(t);
+            let inside = oil
+                .iter()
+                .filter(|&&i| b.contains(ps.x[i] - dx, ps.z[i] - dz))
+                .count();
+            row.push(inside as f64);
+        }
+    }
+    row
 }
 
 /// The free-surface elevation (m above `still_water_level`) at `x`, NaN if no fluid is there.
@@ -134,14 +206,17 @@ pub fn body_row(ps: &Particles, built: &Built, t: f64) -> Vec<f64> {
     }
     let dx = built.params.dx;
     for b in &built.bodies {
-        let [bx, _, bu, _] = b.law.at(t);
-        let (mut fx, mut fz) = (0.0, 0.0);
+        let [bx, bz, bu, _] = b.law.at(t);
+        let (px, pz) = (b.pivot.0 + bx, b.pivot.1 + bz);
+        let (mut fx, mut fz, mut m) = (0.0, 0.0, 0.0);
         for (&id, &(nx, nz)) in b.face.iter().zip(&b.face_normals) {
-            let p = ps.p[at[id as usize]];
-            fx -= p * dx * nx;
-            fz -= p * dx * nz;
+            let i = at[id as usize];
+            let (f_x, f_z) = (-ps.p[i] * dx * nx, -ps.p[i] * dx * nz);
+            fx += f_x;
+            fz += f_z;
+            m += (ps.x[i] - px) * f_z - (ps.z[i] - pz) * f_x;
         }
-        row.extend([bx, bu, fx, fz]);
+        row.extend([bx, bu, fx, fz, m]);
     }
     row
 }

@@ -3,7 +3,7 @@
 
 use super::build::{build, Built};
 use super::checkpoint::{self, Checkpoint};
-use super::gauges::{body_header, body_row, gauge_header, gauge_row};
+use super::gauges::{body_header, body_row, gauge_header, gauge_row, oil_header, oil_row};
 use super::phase_diagnostics;
 use super::probes::ProbeIndex;
 use crate::case::Case;
@@ -70,6 +70,8 @@ pub struct RunReport {
     pub gauges: CsvTable,
     /// Moving bodies: displacement, velocity, force (also `bodies.csv`).
     pub bodies: CsvTable,
+    /// Oil at the gates and booms (also `oil.csv`).
+    pub oil: CsvTable,
     /// Per-phase statistics of the phases in `output.phases` (name, table; also
     /// `phase_<name>.csv`).
     pub phases: Vec<(String, CsvTable)>,
@@ -155,6 +157,8 @@ fn run_with<K: Kernel>(
     let mut gauges = CsvTable::new(&gh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let bh = body_header(&built);
     let mut bodies = CsvTable::new(&bh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let oh = oil_header(case, &built);
+    let mut oil = CsvTable::new(&oh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let phase_ids: Vec<(String, u8)> = case
         .output
         .phases
@@ -198,6 +202,7 @@ fn run_with<K: Kernel>(
         probes = c.probes;
         gauges = c.gauges;
         bodies = c.bodies;
+        oil = c.oil;
         if c.phase_tables.len() == phase_tables.len() {
             phase_tables = c.phase_tables;
         }
@@ -247,6 +252,7 @@ fn run_with<K: Kernel>(
                 t,
             ));
             bodies.push(body_row(&solver.particles, &built, t));
+            oil.push(oil_row(&solver.particles, case, &built, t));
             for ((_, k), table) in phase_ids.iter().zip(phase_tables.iter_mut()) {
                 let st = phase_diagnostics::phase_stats(
                     &solver.kernel,
@@ -291,7 +297,16 @@ fn run_with<K: Kernel>(
             last_bar = Instant::now();
         }
         if ckpt_every > 0.0 && last_ckpt.elapsed().as_secs_f64() > ckpt_every {
-            write_tables(out, &diagnostics, &probes, &gauges, &bodies)?;
+            write_tables(
+                out,
+                &diagnostics,
+                &probes,
+                &[
+                    (&gauges, "gauges.csv"),
+                    (&bodies, "bodies.csv"),
+                    (&oil, "oil.csv"),
+                ],
+            )?;
             write_phase_tables(out, &phase_ids, &phase_tables)?;
             checkpoint::write(
                 &ckpt_path,
@@ -309,6 +324,7 @@ fn run_with<K: Kernel>(
                     probes: probes.clone(),
                     gauges: gauges.clone(),
                     bodies: bodies.clone(),
+                    oil: oil.clone(),
                     phase_tables: phase_tables.clone(),
                     pvd_entries: pvd.entries().to_vec(),
                 },
@@ -319,7 +335,16 @@ fn run_with<K: Kernel>(
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let steps = solver.steps - steps0;
-    write_tables(out, &diagnostics, &probes, &gauges, &bodies)?;
+    write_tables(
+        out,
+        &diagnostics,
+        &probes,
+        &[
+            (&gauges, "gauges.csv"),
+            (&bodies, "bodies.csv"),
+            (&oil, "oil.csv"),
+        ],
+    )?;
     write_phase_tables(out, &phase_ids, &phase_tables)?;
     let summary = Summary {
         case: case.name.clone(),
@@ -356,6 +381,7 @@ fn run_with<K: Kernel>(
         probes,
         gauges,
         bodies,
+        oil,
         phases: phase_ids
             .into_iter()
             .map(|(n, _)| n)
@@ -365,22 +391,20 @@ fn run_with<K: Kernel>(
     })
 }
 
-/// `diagnostics.csv` and `probes.csv`, and `gauges.csv` / `bodies.csv` when the case has
-/// gauges or moving bodies.
+/// `diagnostics.csv` and `probes.csv`, and each of `extra` (gauges, bodies, oil) that has a
+/// column besides `t`.
 fn write_tables(
     out: &Path,
     diagnostics: &CsvTable,
     probes: &CsvTable,
-    gauges: &CsvTable,
-    bodies: &CsvTable,
+    extra: &[(&CsvTable, &str)],
 ) -> Result<()> {
     diagnostics.write(&out.join("diagnostics.csv"))?;
     probes.write(&out.join("probes.csv"))?;
-    if gauges.header().len() > 1 {
-        gauges.write(&out.join("gauges.csv"))?;
-    }
-    if bodies.header().len() > 1 {
-        bodies.write(&out.join("bodies.csv"))?;
+    for (table, name) in extra {
+        if table.header().len() > 1 {
+            table.write(&out.join(name))?;
+        }
     }
     Ok(())
 }
