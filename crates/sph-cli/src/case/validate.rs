@@ -213,6 +213,21 @@ impl Checker {
         ok
     }
 
+    /// `x` finite and within the walls' x range (if there are walls); `what` like "a gauge".
+    fn in_x_range(&mut self, path: &str, x: f64, what: &str, walls: Option<Bbox>, tol: f64) {
+        if self.finite(path, x, &format!("{what} position x (m)"))
+            && !walls.is_none_or(|w| x >= w.x0 - tol && x <= w.x1 + tol)
+        {
+            self.err(
+                path,
+                format!(
+                    "expected {what} inside the walls' x range, found {}",
+                    num(x)
+                ),
+            );
+        }
+    }
+
     fn finite_point(&mut self, path: &str, p: (f64, f64)) -> bool {
         let ok = p.0.is_finite() && p.1.is_finite();
         if !ok {
@@ -641,7 +656,6 @@ fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
             }
             super::schema::BoundaryModel::Repulsive => 1,
         });
-    let inside_x = |x: f64| walls_box.is_none_or(|w| x >= w.x0 - tol && x <= w.x1 + tol);
     let mut names: HashMap<&str, String> = HashMap::new();
     for (i, b) in case.geometry.booms.iter().enumerate() {
         let base = format!("geometry.booms.{i}");
@@ -655,15 +669,7 @@ fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
             );
         }
         names.insert(&b.name, base.clone());
-        if c.finite(&format!("{base}.x"), b.x, "a boom position x (m)") && !inside_x(b.x) {
-            c.err(
-                format!("{base}.x"),
-                format!(
-                    "expected a boom inside the walls' x range, found {}",
-                    num(b.x)
-                ),
-            );
-        }
+        c.in_x_range(&format!("{base}.x"), b.x, "a boom", walls_box, tol);
         if let Some(w) = b.waterline {
             c.finite(&format!("{base}.waterline"), w, "a waterline z (m)");
         }
@@ -718,21 +724,12 @@ fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
         } else {
             names.insert(&g.name, base.clone());
         }
-        if c.finite(&format!("{base}.x"), g.x, "a gate position x (m)") && !inside_x(g.x) {
-            c.err(
-                format!("{base}.x"),
-                format!(
-                    "expected a gate inside the walls' x range, found {}",
-                    num(g.x)
-                ),
-            );
-        }
+        c.in_x_range(&format!("{base}.x"), g.x, "a gate", walls_box, tol);
     }
 }
 
 /// The paddles, damping zones and gauges.
 fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) {
-    let inside_x = |x: f64| walls_box.is_none_or(|w| x >= w.x0 - tol && x <= w.x1 + tol);
     let mut names: HashMap<&str, usize> = HashMap::new();
     for (i, p) in case.geometry.paddles.iter().enumerate() {
         let base = format!("geometry.paddles.{i}");
@@ -746,15 +743,7 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
             );
         }
         names.insert(&p.name, i);
-        if c.finite(&format!("{base}.x"), p.x, "a paddle position x (m)") && !inside_x(p.x) {
-            c.err(
-                format!("{base}.x"),
-                format!(
-                    "expected a paddle inside the walls' x range, found {}",
-                    num(p.x)
-                ),
-            );
-        }
+        c.in_x_range(&format!("{base}.x"), p.x, "a paddle", walls_box, tol);
         let (z0, z1) = crate::sim::build::paddle_extent(case, p);
         if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
             c.err(
@@ -901,15 +890,7 @@ fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
     }
     for (i, g) in o.gauges.iter().enumerate() {
         let path = format!("output.gauges.{i}.x");
-        if c.finite(&path, g.x, "a gauge position x (m)") && !inside_x(g.x) {
-            c.err(
-                path,
-                format!(
-                    "expected a gauge inside the walls' x range, found {}",
-                    num(g.x)
-                ),
-            );
-        }
+        c.in_x_range(&path, g.x, "a gauge", walls_box, tol);
     }
     for (i, r) in o.runup.iter().enumerate() {
         let base = format!("output.runup.{i}");

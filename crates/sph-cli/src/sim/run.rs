@@ -299,15 +299,10 @@ fn run_with<K: Kernel>(
         if ckpt_every > 0.0 && last_ckpt.elapsed().as_secs_f64() > ckpt_every {
             write_tables(
                 out,
-                &diagnostics,
-                &probes,
-                &[
-                    (&gauges, "gauges.csv"),
-                    (&bodies, "bodies.csv"),
-                    (&oil, "oil.csv"),
-                ],
+                &[&diagnostics, &probes, &gauges, &bodies, &oil],
+                &phase_ids,
+                &phase_tables,
             )?;
-            write_phase_tables(out, &phase_ids, &phase_tables)?;
             checkpoint::write(
                 &ckpt_path,
                 case,
@@ -337,15 +332,10 @@ fn run_with<K: Kernel>(
     let steps = solver.steps - steps0;
     write_tables(
         out,
-        &diagnostics,
-        &probes,
-        &[
-            (&gauges, "gauges.csv"),
-            (&bodies, "bodies.csv"),
-            (&oil, "oil.csv"),
-        ],
+        &[&diagnostics, &probes, &gauges, &bodies, &oil],
+        &phase_ids,
+        &phase_tables,
     )?;
-    write_phase_tables(out, &phase_ids, &phase_tables)?;
     let summary = Summary {
         case: case.name.clone(),
         particles: n_total,
@@ -391,22 +381,28 @@ fn run_with<K: Kernel>(
     })
 }
 
-/// `diagnostics.csv` and `probes.csv`, and each of `extra` (gauges, bodies, oil) that has a
-/// column besides `t`.
+/// The CSV outputs: `diagnostics.csv`, `probes.csv` always, then `gauges.csv`, `bodies.csv`
+/// and `oil.csv` where they have a column besides `t` (in that order in `tables`), and the
+/// phase tables.
 fn write_tables(
     out: &Path,
-    diagnostics: &CsvTable,
-    probes: &CsvTable,
-    extra: &[(&CsvTable, &str)],
+    tables: &[&CsvTable; 5],
+    phase_ids: &[(String, u8)],
+    phase_tables: &[CsvTable],
 ) -> Result<()> {
-    diagnostics.write(&out.join("diagnostics.csv"))?;
-    probes.write(&out.join("probes.csv"))?;
-    for (table, name) in extra {
-        if table.header().len() > 1 {
+    let names = [
+        "diagnostics.csv",
+        "probes.csv",
+        "gauges.csv",
+        "bodies.csv",
+        "oil.csv",
+    ];
+    for (k, (table, name)) in tables.iter().zip(names).enumerate() {
+        if k < 2 || table.header().len() > 1 {
             table.write(&out.join(name))?;
         }
     }
-    Ok(())
+    write_phase_tables(out, phase_ids, phase_tables)
 }
 
 fn write_phase_tables(out: &Path, ids: &[(String, u8)], tables: &[CsvTable]) -> Result<()> {
