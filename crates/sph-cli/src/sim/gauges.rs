@@ -162,25 +162,28 @@ pub fn runup<K: Kernel>(kernel: &K, ps: &Particles, index: &ProbeIndex, x0: f64,
         .map_or(f64::NAN, |i| ps.z[i])
 }
 
-/// One row of `gauges.csv`.
+/// One row of `gauges.csv`; `index` is the fluid index of this sample (`None` when the case
+/// has no gauge).
 pub fn gauge_row<K: Kernel>(
     kernel: &K,
     ps: &Particles,
+    index: Option<&ProbeIndex>,
     case: &Case,
     built: &Built,
     t: f64,
 ) -> Vec<f64> {
     let mut row = vec![t];
-    if case.output.gauges.is_empty() && case.output.runup.is_empty() {
+    let Some(index) =
+        index.filter(|_| !(case.output.gauges.is_empty() && case.output.runup.is_empty()))
+    else {
         return row;
-    }
-    let index = ProbeIndex::new(ps);
+    };
     let zb = built.walls.bbox().map_or(f64::NEG_INFINITY, |b| b.1);
     for g in &case.output.gauges {
         row.push(surface_elevation(
             kernel,
             ps,
-            &index,
+            index,
             g.x,
             zb,
             built.still_water_level,
@@ -188,7 +191,7 @@ pub fn gauge_row<K: Kernel>(
         ));
     }
     for r in &case.output.runup {
-        row.push(runup(kernel, ps, &index, r.x0, r.x1));
+        row.push(runup(kernel, ps, index, r.x0, r.x1));
     }
     row
 }

@@ -243,10 +243,15 @@ fn run_with<K: Kernel>(
                 );
             }
             diagnostics.push(diag_row(&solver, &built));
-            probes.push(probe_row(&solver, case));
+            // one fluid index per sample, shared by the probes and the gauges
+            let o = &case.output;
+            let index = (!(o.probes.is_empty() && o.gauges.is_empty() && o.runup.is_empty()))
+                .then(|| ProbeIndex::new(&solver.particles));
+            probes.push(probe_row(&solver, case, index.as_ref()));
             gauges.push(gauge_row(
                 &solver.kernel,
                 &solver.particles,
+                index.as_ref(),
                 case,
                 &built,
                 t,
@@ -457,12 +462,11 @@ fn diag_row<K: Kernel>(s: &Solver<K>, built: &Built) -> Vec<f64> {
     ]
 }
 
-fn probe_row<K: Kernel>(s: &Solver<K>, case: &Case) -> Vec<f64> {
+fn probe_row<K: Kernel>(s: &Solver<K>, case: &Case, index: Option<&ProbeIndex>) -> Vec<f64> {
     let mut row = vec![s.time];
-    if case.output.probes.is_empty() {
+    let Some(idx) = index.filter(|_| !case.output.probes.is_empty()) else {
         return row;
-    }
-    let idx = ProbeIndex::new(&s.particles);
+    };
     for pr in &case.output.probes {
         let v = idx.sample(&s.kernel, &s.particles, pr.x, pr.z);
         row.extend([v.p, v.vx, v.vz, v.fluid_fraction]);
