@@ -3,9 +3,12 @@
 use clap::{Parser, Subcommand};
 use sph_cli::case::load_case;
 use sph_cli::check::check;
+use sph_cli::render::{render, RenderOptions};
 use sph_cli::sim::{run, RunOptions};
-use std::path::PathBuf;
+use sph_cli::sweep::{sweep, SweepError, SweepOptions};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 #[derive(Parser)]
 #[command(
@@ -42,6 +45,9 @@ enum Command {
         /// Do not write VTU particle files.
         #[arg(long)]
         no_vtu: bool,
+        /// After the run, draw its particles (as `sph render` does; ignored with --no-vtu).
+        #[arg(long)]
+        render: bool,
     },
     /// Parse and validate a case without running it; print particle counts, h, c0, the first
     /// time step and a memory estimate.
@@ -52,11 +58,78 @@ enum Command {
         #[arg(long = "set", value_name = "FIELD=VALUE")]
         sets: Vec<String>,
     },
+    /// Draw a run's particle frames as PNGs (OUTDIR/render/frame_NNNNN.png) and an animated
+    /// GIF (OUTDIR/render/animation.gif); works on a finished or a running run.
+    Render {
+        /// The run's output folder (the one holding particles.pvd).
+        outdir: PathBuf,
+        /// Image width in pixels (default 1200; the height follows the domain's shape).
+        #[arg(long)]
+        width: Option<u32>,
+        /// Draw every N-th frame only (default 1: all).
+        #[arg(long)]
+        every: Option<usize>,
+        /// PNGs only, no animated GIF.
+        #[arg(long)]
+        no_gif: bool,
+    },
+    /// Run a case over a list or range of values of case fields, several runs at once, each
+    /// into its own folder; then write sweep.csv, sweep.md and passing.png.
+    Sweep {
+        /// The case file (RON).
+        case: PathBuf,
+        /// FIELD=V1,V2,... or FIELD=A:B:STEP sweeps a field (several: every combination);
+        /// FIELD=VALUE sets it in every run (repeatable).
+        #[arg(long = "set", value_name = "FIELD=VALUES")]
+        sets: Vec<String>,
+        /// Output folder (default: out/<case name>-sweep); each run goes to a folder inside.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at once (default: the number of runs or of cores, whichever is fewer).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Total number of threads, shared by the runs at once (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Do not write VTU particle files.
+        #[arg(long)]
+        no_vtu: bool,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Sweep {
+            case,
+            sets,
+            out,
+            jobs,
+            threads,
+            no_vtu,
+        } => sweep_command(SweepOptions {
+            case,
+            sets,
+            out,
+            jobs,
+            threads,
+            write_vtu: !no_vtu,
+        }),
+        Command::Render {
+            outdir,
+            width,
+            every,
+            no_gif,
+        } => {
+            let defaults = RenderOptions::default();
+            let opts = RenderOptions {
+                width: width.unwrap_or(defaults.width),
+                every: every.unwrap_or(defaults.every),
+                gif: !no_gif,
+                ..defaults
+            };
+            render_command(&outdir, &opts)
+        }
         Command::Check { case, sets } => {
             let c = match load_case(&case, &sets) {
                 Ok(c) => c,
@@ -76,6 +149,7 @@ fn main() -> ExitCode {
             quiet,
             restart,
             no_vtu,
+            render,
         } => {
             let c = match load_case(&case, &sets) {
                 Ok(c) => c,
@@ -108,13 +182,79 @@ fn main() -> ExitCode {
                         "output in {} (particles.pvd for ParaView, diagnostics.csv, probes.csv, summary.json)",
                         out.display()
                     );
-                    ExitCode::SUCCESS
+                    if !render {
+                        ExitCode::SUCCESS
+                    } else if no_vtu {
+                        println!(
+                            "--render ignored: with --no-vtu there are no particle files to draw"
+                        );
+                        ExitCode::SUCCESS
+                    } else {
+                        render_command(&out, &RenderOptions::default())
+                    }
                 }
                 Err(e) => {
                     eprintln!("error: {e:#}");
                     ExitCode::FAILURE
                 }
             }
+        }
+    }
+}
+
+/// `sph sweep`: exit status 0 when every run succeeded, 1 when one failed (or the summary
+/// could not be written), 2 for bad arguments.
+fn sweep_command(opts: SweepOptions) -> ExitCode {
+    match sweep(&opts, &|line: &str| println!("{line}")) {
+        Ok(r) => {
+            println!("\n{}", r.table);
+            println!(
+                "{} of {} runs ok; output in {} (sweep.csv, sweep.md{})",
+                r.runs.len() - r.failed(),
+                r.runs.len(),
+                r.out_dir.display(),
+                if r.plotted { ", passing.png" } else { "" }
+            );
+            if r.all_ok() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        Err(e @ SweepError::Arguments(_)) => {
+            eprintln!("{e}");
+            ExitCode::from(2)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `sph render` (and `sph run --render`): exit status 0 when every picture was written, 1
+/// otherwise.
+fn render_command(outdir: &Path, opts: &RenderOptions) -> ExitCode {
+    let start = Instant::now();
+    match render(outdir, opts) {
+        Ok(r) => {
+            let (w, h) = r.size;
+            let dir = outdir.join("render");
+            println!(
+                "rendered {} frame{} ({w}×{h} px) in {:.1} s: {}",
+                r.pngs.len(),
+                if r.pngs.len() == 1 { "" } else { "s" },
+                start.elapsed().as_secs_f64(),
+                dir.join("frame_NNNNN.png").display()
+            );
+            if let Some(gif) = &r.gif {
+                println!("animation: {}", gif.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
         }
     }
 }

@@ -6,9 +6,9 @@
 
 use super::phases::interp;
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::{Context, Result};
 use sph_cli::output::csv::{read_csv, CsvTable};
+use sph_cli::plot::{line_plot, Series, Style};
 use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
 

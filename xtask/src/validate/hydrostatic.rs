@@ -4,8 +4,8 @@
 //! the tank.
 
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::Result;
+use sph_cli::plot::{line_plot, Series, Style};
 use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
 use std::collections::BTreeMap;

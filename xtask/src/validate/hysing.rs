@@ -4,9 +4,9 @@
 
 use super::phases::{interp, run_with_phase_stats};
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::{Context, Result};
 use sph_cli::output::csv::read_csv;
+use sph_cli::plot::{line_plot, Series, Style};
 
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;

@@ -5,9 +5,9 @@
 //! model.md's rule, so ρ0 c0² and the background pressure stay the same), reported.
 
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::Result;
 use sph_cli::case::{apply_overrides, Case};
+use sph_cli::plot::{line_plot, Series, Style};
 use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
 

@@ -7,6 +7,7 @@ mod dam_break;
 mod hydrostatic;
 mod hysing;
 mod laplace;
+mod oil_beach;
 mod oil_plume;
 mod phases;
 mod report;
@@ -26,8 +27,10 @@ pub const COARSEN: f64 = 2.0;
 
 /// A validation case.
 pub struct ValidationCase {
-    /// Name (also the case file's stem).
+    /// Name.
     pub name: &'static str,
+    /// The case file's stem (the case of [`Ctx::case`]).
+    pub file: &'static str,
     /// One line.
     pub description: &'static str,
     /// Coarse (CI) spacing = case file spacing × this.
@@ -43,6 +46,7 @@ pub struct ValidationCase {
 pub const CASES: &[ValidationCase] = &[
     ValidationCase {
         name: "hydrostatic",
+        file: "hydrostatic",
         description: "still water: pressure vs rho g d, rest, free surface level",
         coarsen: COARSEN,
         default: true,
@@ -50,6 +54,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "dam-break",
+        file: "dam-break",
         description: "Martin & Moyce (1952) surge front, n^2 = 2",
         coarsen: COARSEN,
         default: true,
@@ -57,6 +62,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "laplace-droplet",
+        file: "laplace-droplet",
         description: "static droplet: Laplace pressure jump sigma/R",
         coarsen: COARSEN,
         default: true,
@@ -64,6 +70,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "square-droplet",
+        file: "square-droplet",
         description: "Morris (2000) square droplet: circularity and area",
         coarsen: COARSEN,
         default: true,
@@ -71,6 +78,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "oil-plume-0.8",
+        file: "oil-plume-0.8",
         description: "oil plume rising in still water against Batchelor's law",
         coarsen: 3.0,
         default: true,
@@ -78,6 +86,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "hysing-bubble",
+        file: "hysing-bubble",
         description: "Hysing et al. (2009) rising bubble, test case 1",
         coarsen: 2.5,
         default: true,
@@ -85,6 +94,7 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "regular-waves-flume",
+        file: "regular-waves-flume",
         description: "linear regular waves: heights at 1, 1.5, 2 L; damping-zone reflection",
         coarsen: 2.5,
         default: true,
@@ -92,10 +102,20 @@ pub const CASES: &[ValidationCase] = &[
     },
     ValidationCase {
         name: "cnoidal-beach-1in35",
+        file: "cnoidal-beach-1in35",
         description: "cnoidal waves on a 1:35 beach (the paper's problem 3)",
         coarsen: 2.5,
         default: true,
         run: waves::run_cnoidal,
+    },
+    ValidationCase {
+        name: "oil-beach",
+        file: "oil-beach-no-boom",
+        description:
+            "the boom study: oil past x = 12.5 m with no boom and booms at 0, -30, +30 deg",
+        coarsen: 2.0,
+        default: true,
+        run: oil_beach::run_case,
     },
 ];
 
@@ -167,7 +187,7 @@ pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool>
         }
         let dir = root.join("target").join("validation").join(vc.name);
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let case = load(vc.name, full, vc.coarsen)?;
+        let case = load(vc.file, full, vc.coarsen)?;
         eprintln!(
             "validate {} ({}, dx = {} m)",
             vc.name,

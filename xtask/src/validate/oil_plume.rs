@@ -5,8 +5,8 @@
 
 use super::phases::run_with_phase_stats;
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::Result;
+use sph_cli::plot::{line_plot, Series, Style};
 
 const R: f64 = 1.0;
 

@@ -7,11 +7,11 @@
 //! reach the gauge (ramp + travel at the group velocity + one period).
 
 use super::{Check, Ctx, Metric, Outcome};
-use crate::plot::{line_plot, Series, Style};
 use anyhow::{anyhow, Result};
 use sph_boundaries::wavemaker::{CnoidalWave, LinearWave};
 use sph_cli::case::{apply_overrides, Case, Motion};
 use sph_cli::output::csv::CsvTable;
+use sph_cli::plot::{line_plot, Series, Style};
 use sph_cli::sim::build::{gravity_magnitude, paddle_depth};
 use sph_cli::sim::{run, RunOptions, RunReport};
 use std::f64::consts::PI;

@@ -693,6 +693,7 @@ mod tests {
         c.output.gates.push(Gate {
             name: "gate".into(),
             x: 0.1,
+            follow: Some("boom".into()),
         });
         let names = crate::case::overrides::dotted_names(&c);
         assert!(names.len() > 40, "{names:?}");

@@ -505,8 +505,12 @@ pub struct Output {
 pub struct Gate {
     /// Column prefix in `oil.csv`.
     pub name: String,
-    /// x (m).
+    /// x (m); for a gate that follows a boom, its x at t = 0.
     pub x: f64,
+    /// The name of a boom the gate moves with (a towed boom: oil that has escaped is a fixed
+    /// distance behind it); `None`: the gate stays at x.
+    #[serde(default)]
+    pub follow: Option<String>,
 }
 
 /// A free-surface gauge: the elevation above the still-water level of the highest point on

@@ -725,6 +725,29 @@ fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) 
             names.insert(&g.name, base.clone());
         }
         c.in_x_range(&format!("{base}.x"), g.x, "a gate", walls_box, tol);
+        if let Some(f) = &g.follow {
+            if !case.geometry.booms.iter().any(|b| &b.name == f) {
+                c.err(
+                    format!("{base}.follow"),
+                    format!(
+                        "expected the name of a boom of geometry.booms, found {f:?}{}",
+                        if case.geometry.booms.is_empty() {
+                            " (the case has no boom)".to_string()
+                        } else {
+                            format!(
+                                " (booms: {})",
+                                case.geometry
+                                    .booms
+                                    .iter()
+                                    .map(|b| format!("{:?}", b.name))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            )
+                        }
+                    ),
+                );
+            }
+        }
     }
 }
 
@@ -1045,6 +1068,7 @@ mod tests {
         c.output.gates.push(Gate {
             name: "b".into(),
             x: 7.0,
+            follow: Some("nothing".into()),
         });
         let p = paths(&c);
         for want in [
@@ -1052,6 +1076,7 @@ mod tests {
             "geometry.booms.0.angle",
             "output.gates.0.name",
             "output.gates.0.x",
+            "output.gates.0.follow",
         ] {
             assert!(p.iter().any(|q| q == want), "no error at {want}: {p:?}");
         }

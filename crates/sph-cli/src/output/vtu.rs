@@ -41,6 +41,9 @@ pub struct Frame<'a> {
     pub kind: &'a [u8],
     /// Persistent particle ids.
     pub id: &'a [u32],
+    /// Rigid body of each boundary particle: 0 fixed walls, 1.. the paddles then the booms in
+    /// case order; 0 for fluid.
+    pub body: &'a [u16],
 }
 
 impl Frame<'_> {
@@ -56,6 +59,7 @@ impl Frame<'_> {
             ("phase", self.phase.len()),
             ("kind", self.kind.len()),
             ("id", self.id.len()),
+            ("body", self.body.len()),
         ];
         for (name, len) in lens {
             if len != n {
@@ -73,7 +77,8 @@ impl Frame<'_> {
 ///
 /// Every particle is a point at `(x, z, 0)` and a `VTK_VERTEX` cell. Point data arrays:
 /// `velocity` (3 components `vx, vz, 0`, Float64), `density` and `pressure` (Float64),
-/// `phase` and `kind` (UInt8; kind 0 fluid, 1 wall) and `id` (UInt32). A finite `time` is
+/// `phase` and `kind` (UInt8; kind 0 fluid, 1 wall), `id` (UInt32) and `body` (UInt16: 0 fixed
+/// walls and fluid, 1.. the paddles then the booms). A finite `time` is
 /// stored as the data set's field data `TimeValue` (Float64), which ParaView shows as the
 /// frame time when the file is opened on its own.
 ///
@@ -119,6 +124,7 @@ fn vtu_string(frame: &Frame, time: f64) -> io::Result<String> {
                     Attribute::generic("phase", 1).with_data(frame.phase.to_vec()),
                     Attribute::generic("kind", 1).with_data(frame.kind.to_vec()),
                     Attribute::generic("id", 1).with_data(frame.id.to_vec()),
+                    Attribute::generic("body", 1).with_data(frame.body.to_vec()),
                 ],
                 cell: Vec::new(),
             },
@@ -258,6 +264,7 @@ mod tests {
         phase: Vec<u8>,
         kind: Vec<u8>,
         id: Vec<u32>,
+        body: Vec<u16>,
     }
 
     impl Owned {
@@ -272,6 +279,7 @@ mod tests {
                 phase: vec![0, 0, 1, 1, 0],
                 kind: vec![0, 0, 0, 0, 1],
                 id: vec![10, 11, 12, 13, 4_000_000_000],
+                body: vec![0, 0, 0, 0, 2],
             }
         }
 
@@ -286,6 +294,7 @@ mod tests {
                 phase: &self.phase,
                 kind: &self.kind,
                 id: &self.id,
+                body: &self.body,
             }
         }
     }
@@ -364,6 +373,10 @@ mod tests {
             IOBuffer::U8(o.kind.clone())
         );
         assert_eq!(point_array(&piece, "id").data, IOBuffer::U32(o.id.clone()));
+        assert_eq!(
+            point_array(&piece, "body").data,
+            IOBuffer::U16(o.body.clone())
+        );
 
         // No temporary file is left behind.
         assert_eq!(
@@ -386,6 +399,7 @@ mod tests {
             phase: &[],
             kind: &[],
             id: &[],
+            body: &[],
         };
         write_vtu(&path, &frame, 0.0).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();

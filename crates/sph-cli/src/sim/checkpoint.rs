@@ -4,6 +4,7 @@
 //! order). A checkpoint records the case it belongs to; restarting with a different case is
 //! refused, except for `time.end`, which may be extended.
 
+use super::gauges::OilRoutes;
 use crate::case::Case;
 use crate::output::atomic::write_atomic_bytes;
 use crate::output::csv::CsvTable;
@@ -47,6 +48,8 @@ pub struct Checkpoint {
     pub phase_tables: Vec<CsvTable>,
     /// VTU files so far (time, relative path).
     pub pvd_entries: Vec<(f64, String)>,
+    /// How the oil passed the boom gates so far.
+    pub oil_routes: OilRoutes,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -73,6 +76,8 @@ struct Header {
     bodies: StoredTable,
     #[serde(default)]
     oil: StoredTable,
+    #[serde(default)]
+    oil_routes: Vec<Vec<u8>>,
 }
 
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
@@ -118,6 +123,7 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
         gauges: (c.gauges.header().to_vec(), rows_out(c.gauges.rows())),
         bodies: (c.bodies.header().to_vec(), rows_out(c.bodies.rows())),
         oil: (c.oil.header().to_vec(), rows_out(c.oil.rows())),
+        oil_routes: c.oil_routes.routes.clone(),
     };
     let hj = serde_json::to_vec(&header)?;
     let mut out = Vec::with_capacity(hj.len() + ps.len() * 100 + 64);
@@ -233,6 +239,11 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         oil: table_in(&header.oil.0, header.oil.1),
         pvd_entries: header.pvd,
         phase_tables,
+        // a checkpoint is written after the first sample
+        oil_routes: OilRoutes {
+            routes: header.oil_routes,
+            started: true,
+        },
     })
 }
 

@@ -17,7 +17,18 @@
 //! Oil (every phase but the first) at the gates (`output.gates` and every boom's x, moving with
 //! a towed boom): the share of the oil mass beyond the gate (%), the number of oil particles
 //! beyond it, and for a boom the number of oil particles inside its outline (tunnelling, which
-//! must stay zero).
+//! must stay zero) and the split of the passing oil into what went under the skirt and what
+//! went over the freeboard. An oil particle's route is decided at the first sample that finds
+//! it beyond the boom's gate: below the boom's waterline point (moving with the boom) it went
+//! under, at or above it over. Oil that starts beyond a gate has no route and counts in
+//! neither share, so under + over = passed when all oil starts upstream. The route is kept
+//! when a particle drifts back upstream and crosses again, and is decided from samples, so
+//! `output.diagnostics_interval` should be short against the time oil takes to cross the
+//! boom's thickness (the default, end/200, is 0.05 s for a 10 s run).
+//!
+//! The oil thickness profile along x ([`oil_profile`]): the oil volume (Σ m/ρ over oil
+//! particles, m²/m in 2-D) in bins of width 2Δx, divided by the bin width: the thickness of
+//! the oil layer the particles would make if they were stacked in one column per bin.
 
 use super::build::Built;
 use super::probes::ProbeIndex;
@@ -48,17 +59,46 @@ pub fn body_header(built: &Built) -> Vec<String> {
     h
 }
 
-/// The oil gates of a case: (name, x at rest, the boom if the gate is a boom's, its body).
-pub fn gates(case: &Case, built: &Built) -> Vec<(String, f64, Option<usize>)> {
-    let mut g: Vec<(String, f64, Option<usize>)> = case
+/// An oil gate of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OilGate {
+    /// Column prefix.
+    pub name: String,
+    /// x at t = 0 (m).
+    pub x: f64,
+    /// The body (index into [`Built::bodies`]) whose displacement moves the gate.
+    pub moves_with: Option<usize>,
+    /// Whether the gate is a boom's own (with the tunnelling count and the under/over split).
+    pub is_boom: bool,
+}
+
+/// The oil gates of a case: `output.gates` in order, then every boom's.
+pub fn gates(case: &Case, built: &Built) -> Vec<OilGate> {
+    let body_named = |n: &str| {
+        built
+            .bodies
+            .iter()
+            .position(|b| b.boom.is_some() && b.name == n)
+    };
+    let mut g: Vec<OilGate> = case
         .output
         .gates
         .iter()
-        .map(|g| (g.name.clone(), g.x, None))
+        .map(|g| OilGate {
+            name: g.name.clone(),
+            x: g.x,
+            moves_with: g.follow.as_deref().and_then(body_named),
+            is_boom: false,
+        })
         .collect();
     for (k, b) in built.bodies.iter().enumerate() {
         if let Some(boom) = &b.boom {
-            g.push((b.name.clone(), boom.x, Some(k)));
+            g.push(OilGate {
+                name: b.name.clone(),
+                x: boom.x,
+                moves_with: Some(k),
+                is_boom: true,
+            });
         }
     }
     g
@@ -70,18 +110,67 @@ pub fn oil_header(case: &Case, built: &Built) -> Vec<String> {
     if case.fluid.phases.len() < 2 {
         return h;
     }
-    for (name, _, boom) in gates(case, built) {
+    for OilGate { name, is_boom, .. } in gates(case, built) {
         h.push(format!("{name}_passed_percent"));
         h.push(format!("{name}_passed_count"));
-        if boom.is_some() {
+        if is_boom {
             h.push(format!("{name}_inside_count"));
+            h.push(format!("{name}_under_percent"));
+            h.push(format!("{name}_over_percent"));
         }
     }
     h
 }
 
-/// One row of `oil.csv`.
-pub fn oil_row(ps: &Particles, case: &Case, built: &Built, t: f64) -> Vec<f64> {
+/// How each oil particle passed each boom gate (by particle id): the state the under/over
+/// split of `oil.csv` needs, kept in checkpoints.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct OilRoutes {
+    /// One entry per gate of [`gates`] (empty for a gate that is not a boom's), indexed by
+    /// particle id: [`ROUTE_NONE`], [`ROUTE_UNDER`], [`ROUTE_OVER`] or [`ROUTE_START`].
+    pub routes: Vec<Vec<u8>>,
+    /// Whether the first sample has been taken (the oil beyond a gate then is
+    /// [`ROUTE_START`]).
+    pub started: bool,
+}
+
+/// Not (yet) beyond the gate.
+pub const ROUTE_NONE: u8 = 0;
+/// Went under the skirt: first found beyond the gate below the boom's waterline point.
+pub const ROUTE_UNDER: u8 = 1;
+/// Went over the freeboard: first found beyond the gate at or above the waterline point.
+pub const ROUTE_OVER: u8 = 2;
+/// Beyond the gate at the first sample: no route.
+pub const ROUTE_START: u8 = 3;
+
+impl OilRoutes {
+    /// Empty routes for the gates of `case` and a run of `n` particles.
+    pub fn new(case: &Case, built: &Built, n: usize) -> Self {
+        OilRoutes {
+            routes: gates(case, built)
+                .iter()
+                .map(|g| {
+                    if g.is_boom {
+                        vec![ROUTE_NONE; n]
+                    } else {
+                        Vec::new()
+                    }
+                })
+                .collect(),
+            started: false,
+        }
+    }
+}
+
+/// One row of `oil.csv`; updates `routes` (the first sample marks the oil already beyond a
+/// gate as [`ROUTE_START`]).
+pub fn oil_row(
+    ps: &Particles,
+    case: &Case,
+    built: &Built,
+    t: f64,
+    routes: &mut OilRoutes,
+) -> Vec<f64> {
     let mut row = vec![t];
     if case.fluid.phases.len() < 2 {
         return row;
@@ -90,18 +179,25 @@ pub fn oil_row(ps: &Particles, case: &Case, built: &Built, t: f64) -> Vec<f64> {
         .filter(|&i| ps.kind[i] == Kind::Fluid && ps.phase[i] > 0)
         .collect();
     let total: f64 = oil.iter().map(|&i| ps.mass[i]).sum();
-    for (_, x, boom) in gates(case, built) {
-        let shift = boom.map_or(0.0, |k| built.bodies[k].law.at(t)[0]);
-        let xg = x + shift;
-        let beyond: Vec<usize> = oil.iter().copied().filter(|&i| ps.x[i] > xg).collect();
-        let m: f64 = beyond.iter().map(|&i| ps.mass[i]).sum();
-        row.push(if total > 0.0 {
+    let percent = |m: f64| {
+        if total > 0.0 {
             100.0 * m / total
         } else {
             f64::NAN
-        });
+        }
+    };
+    let first = !routes.started;
+    routes.started = true;
+    for (g, gate) in gates(case, built).into_iter().enumerate() {
+        let shift = gate
+            .moves_with
+            .map_or(0.0, |k| built.bodies[k].law.at(t)[0]);
+        let xg = gate.x + shift;
+        let beyond: Vec<usize> = oil.iter().copied().filter(|&i| ps.x[i] > xg).collect();
+        let m: f64 = beyond.iter().map(|&i| ps.mass[i]).sum();
+        row.push(percent(m));
         row.push(beyond.len() as f64);
-        if let Some(k) = boom {
+        if let Some(k) = gate.moves_with.filter(|_| gate.is_boom) {
             let b = built.bodies[k].boom.expect("a boom body");
             let [dx, dz, _, _] = built.bodies[k].law.at(t);
             let inside = oil
@@ -109,9 +205,54 @@ pub fn oil_row(ps: &Particles, case: &Case, built: &Built, t: f64) -> Vec<f64> {
                 .filter(|&&i| b.contains(ps.x[i] - dx, ps.z[i] - dz))
                 .count();
             row.push(inside as f64);
+            let route = &mut routes.routes[g];
+            let (mut under, mut over) = (0.0, 0.0);
+            for &i in &beyond {
+                let r = &mut route[ps.id[i] as usize];
+                if *r == ROUTE_NONE {
+                    *r = if first {
+                        ROUTE_START
+                    } else if ps.z[i] < b.waterline + dz {
+                        ROUTE_UNDER
+                    } else {
+                        ROUTE_OVER
+                    };
+                }
+                match *r {
+                    ROUTE_UNDER => under += ps.mass[i],
+                    ROUTE_OVER => over += ps.mass[i],
+                    _ => {}
+                }
+            }
+            row.push(percent(under));
+            row.push(percent(over));
         }
     }
     row
+}
+
+/// The oil thickness profile along x (see the module doc): rows of (bin centre x, thickness
+/// m, particles), bins of width 2Δx over `[x0, x1]`; empty without oil.
+pub fn oil_profile(ps: &Particles, x0: f64, x1: f64, dx: f64) -> Vec<[f64; 3]> {
+    let w = 2.0 * dx;
+    let n = (((x1 - x0) / w).ceil() as usize).max(1);
+    let mut vol = vec![0.0; n];
+    let mut count = vec![0usize; n];
+    let mut any = false;
+    for i in 0..ps.len() {
+        if ps.kind[i] == Kind::Fluid && ps.phase[i] > 0 {
+            let k = (((ps.x[i] - x0) / w).floor().max(0.0) as usize).min(n - 1);
+            vol[k] += ps.mass[i] / ps.rho[i];
+            count[k] += 1;
+            any = true;
+        }
+    }
+    if !any {
+        return Vec::new();
+    }
+    (0..n)
+        .map(|k| [x0 + (k as f64 + 0.5) * w, vol[k] / w, count[k] as f64])
+        .collect()
 }
 
 /// The free-surface elevation (m above `still_water_level`) at `x`, NaN if no fluid is there.
@@ -222,4 +363,130 @@ pub fn body_row(ps: &Particles, built: &Built, t: f64) -> Vec<f64> {
         row.extend([bx, bu, fx, fz, m]);
     }
     row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::parse_case_str;
+    use crate::sim::build::build;
+    use std::path::Path;
+
+    /// Water 0.2 m deep in a 1 m tank, an oil layer over x ∈ [0.1, 0.3] m, a boom at
+    /// x = 0.6 m whose waterline point is at z = 0.2 m.
+    const TANK: &str = r#"Case(
+        name: "routes",
+        fluid: (
+            dx: 0.02,
+            phases: [(name: "water", rho0: 1000.0), (name: "oil", rho0: 800.0)],
+            blocks: [
+                Rectangle(phase: "water", x0: 0.0, z0: 0.0, x1: 1.0, z1: 0.2),
+                Rectangle(phase: "oil", x0: 0.1, z0: 0.16, x1: 0.3, z1: 0.2),
+            ],
+        ),
+        geometry: (
+            walls: [Tank(x0: 0.0, z0: 0.0, width: 1.0, height: 0.3)],
+            booms: [(name: "boom", x: 0.6, freeboard: 0.05, draught: 0.1, thickness: 0.06)],
+        ),
+        time: (end: 0.01),
+    )"#;
+
+    fn col(case: &Case, built: &Built, row: &[f64], name: &str) -> f64 {
+        let h = oil_header(case, built);
+        row[h.iter().position(|c| c == name).expect(name)]
+    }
+
+    #[test]
+    fn passing_oil_is_split_by_the_side_of_the_waterline_it_crossed_on() {
+        let case = parse_case_str(TANK, Path::new("routes.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&case);
+        let mut ps = built.particles.clone();
+        let mut routes = OilRoutes::new(&case, &built, ps.len());
+        let first = oil_row(&ps, &case, &built, 0.0, &mut routes);
+        assert_eq!(col(&case, &built, &first, "boom_passed_percent"), 0.0);
+        let oil: Vec<usize> = (0..ps.len())
+            .filter(|&i| ps.kind[i] == Kind::Fluid && ps.phase[i] == 1)
+            .collect();
+        let n = oil.len() as f64;
+        // two oil particles beyond the boom below its waterline point, one above
+        for (&i, z) in oil.iter().zip([0.05, 0.1, 0.22]) {
+            ps.x[i] = 0.8;
+            ps.z[i] = z;
+        }
+        let row = oil_row(&ps, &case, &built, 0.1, &mut routes);
+        let pct = |k: f64| 100.0 * k / n;
+        assert!((col(&case, &built, &row, "boom_passed_percent") - pct(3.0)).abs() < 1e-9);
+        assert!((col(&case, &built, &row, "boom_under_percent") - pct(2.0)).abs() < 1e-9);
+        assert!((col(&case, &built, &row, "boom_over_percent") - pct(1.0)).abs() < 1e-9);
+        // the route stays with the particle: the one that went under is now above the water
+        ps.z[oil[0]] = 0.25;
+        let row = oil_row(&ps, &case, &built, 0.2, &mut routes);
+        assert!((col(&case, &built, &row, "boom_under_percent") - pct(2.0)).abs() < 1e-9);
+        // one drifts back upstream: it no longer counts
+        ps.x[oil[1]] = 0.2;
+        let row = oil_row(&ps, &case, &built, 0.3, &mut routes);
+        assert!((col(&case, &built, &row, "boom_under_percent") - pct(1.0)).abs() < 1e-9);
+        assert_eq!(col(&case, &built, &row, "boom_passed_count"), 2.0);
+    }
+
+    #[test]
+    fn oil_beyond_a_gate_at_the_start_has_no_route() {
+        let src = TANK.replace("x0: 0.1, z0: 0.16, x1: 0.3", "x0: 0.7, z0: 0.16, x1: 0.9");
+        let case = parse_case_str(&src, Path::new("routes.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&case);
+        let mut routes = OilRoutes::new(&case, &built, built.particles.len());
+        let row = oil_row(&built.particles, &case, &built, 0.0, &mut routes);
+        assert_eq!(col(&case, &built, &row, "boom_passed_percent"), 100.0);
+        assert_eq!(col(&case, &built, &row, "boom_under_percent"), 0.0);
+        assert_eq!(col(&case, &built, &row, "boom_over_percent"), 0.0);
+    }
+
+    #[test]
+    fn a_gate_that_follows_a_towed_boom_moves_with_it() {
+        let src = TANK
+            .replace(
+                "thickness: 0.06)",
+                "thickness: 0.06, motion: Towed(speed: -2.0))",
+            )
+            .replace(
+                "time: (end: 0.01),",
+                "time: (end: 0.01),\n        output: (gates: [(name: \"behind\", x: 0.7, follow: Some(\"boom\"))]),",
+            );
+        let case = parse_case_str(&src, Path::new("routes.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&case);
+        let g = gates(&case, &built);
+        assert_eq!(g[0].name, "behind");
+        assert!(!g[0].is_boom && g[0].moves_with.is_some());
+        let mut routes = OilRoutes::new(&case, &built, built.particles.len());
+        // at t = 0.25 s the boom has moved to x = 0.1 and the gate to x = 0.2: half the layer
+        // (x ∈ [0.1, 0.3]) is beyond it
+        let row = oil_row(&built.particles, &case, &built, 0.25, &mut routes);
+        let p = col(&case, &built, &row, "behind_passed_percent");
+        assert!((p - 50.0).abs() < 1e-9, "{p}");
+    }
+
+    #[test]
+    fn the_oil_profile_holds_the_oil_volume() {
+        let case = parse_case_str(TANK, Path::new("routes.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&case);
+        let ps = &built.particles;
+        let prof = oil_profile(ps, 0.0, 1.0, 0.02);
+        let w = 0.04;
+        let vol: f64 = prof.iter().map(|r| r[1] * w).sum();
+        let want: f64 = (0..ps.len())
+            .filter(|&i| ps.kind[i] == Kind::Fluid && ps.phase[i] == 1)
+            .map(|i| ps.mass[i] / ps.rho[i])
+            .sum();
+        assert!((vol - want).abs() < 1e-12 * want.max(1.0));
+        // the 4 cm layer over x ∈ [0.1, 0.3]: about 0.04 m thick there, nothing elsewhere
+        let at = |x: f64| prof.iter().find(|r| (r[0] - x).abs() < 0.021).map(|r| r[1]);
+        assert!((at(0.2).unwrap() - 0.04).abs() < 0.005, "{:?}", at(0.2));
+        assert_eq!(at(0.7), Some(0.0));
+        assert_eq!(
+            prof.iter().map(|r| r[2]).sum::<f64>() as usize,
+            (0..ps.len())
+                .filter(|&i| ps.kind[i] == Kind::Fluid && ps.phase[i] == 1)
+                .count()
+        );
+    }
 }

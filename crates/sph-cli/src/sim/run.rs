@@ -3,13 +3,16 @@
 
 use super::build::{build, Built};
 use super::checkpoint::{self, Checkpoint};
-use super::gauges::{body_header, body_row, gauge_header, gauge_row, oil_header, oil_row};
+use super::gauges::{
+    body_header, body_row, gauge_header, gauge_row, oil_header, oil_profile, oil_row, OilRoutes,
+};
 use super::phase_diagnostics;
 use super::probes::ProbeIndex;
 use crate::case::Case;
 use crate::output::csv::CsvTable;
 use crate::output::summary::{peak_memory_bytes, Summary};
 use crate::output::vtu::{write_vtu, Frame, Pvd};
+use crate::plot::{line_plot, Series, Style};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_kernels::{with_kernel, Kernel};
@@ -159,6 +162,7 @@ fn run_with<K: Kernel>(
     let mut bodies = CsvTable::new(&bh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let oh = oil_header(case, &built);
     let mut oil = CsvTable::new(&oh.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let mut routes = OilRoutes::new(case, &built, built.particles.len());
     let phase_ids: Vec<(String, u8)> = case
         .output
         .phases
@@ -203,6 +207,9 @@ fn run_with<K: Kernel>(
         gauges = c.gauges;
         bodies = c.bodies;
         oil = c.oil;
+        if c.oil_routes.routes.len() == routes.routes.len() {
+            routes = c.oil_routes;
+        }
         if c.phase_tables.len() == phase_tables.len() {
             phase_tables = c.phase_tables;
         }
@@ -257,7 +264,7 @@ fn run_with<K: Kernel>(
                 t,
             ));
             bodies.push(body_row(&solver.particles, &built, t));
-            oil.push(oil_row(&solver.particles, case, &built, t));
+            oil.push(oil_row(&solver.particles, case, &built, t, &mut routes));
             for ((_, k), table) in phase_ids.iter().zip(phase_tables.iter_mut()) {
                 let st = phase_diagnostics::phase_stats(
                     &solver.kernel,
@@ -327,6 +334,7 @@ fn run_with<K: Kernel>(
                     oil: oil.clone(),
                     phase_tables: phase_tables.clone(),
                     pvd_entries: pvd.entries().to_vec(),
+                    oil_routes: routes.clone(),
                 },
             )?;
             last_ckpt = Instant::now();
@@ -366,6 +374,7 @@ fn run_with<K: Kernel>(
         extra: Default::default(),
     };
     summary.write(&out.join("summary.json"))?;
+    write_oil_outputs(out, &solver.particles, &built, &oil)?;
     if ckpt_path.exists() {
         // the run finished: its checkpoint is no longer needed
         let _ = std::fs::remove_file(&ckpt_path);
@@ -408,6 +417,58 @@ fn write_tables(
         }
     }
     write_phase_tables(out, phase_ids, phase_tables)
+}
+
+/// For a case with oil: `oil_profile.csv` (the final oil thickness along x), and the plots
+/// `oil.png` (the passing shares against time) and `oil_profile.png`.
+fn write_oil_outputs(out: &Path, ps: &Particles, built: &Built, oil: &CsvTable) -> Result<()> {
+    let (x0, x1) = built.walls.bbox().map_or((0.0, 1.0), |b| (b.0, b.2));
+    let profile = oil_profile(ps, x0, x1, built.params.dx);
+    if profile.is_empty() {
+        return Ok(());
+    }
+    let mut table = CsvTable::new(&["x", "thickness", "particles"]);
+    for r in &profile {
+        table.push(r.to_vec());
+    }
+    table.write(&out.join("oil_profile.csv"))?;
+    let t_end = oil.rows().last().map_or(f64::NAN, |r| r[0]);
+    line_plot(
+        &out.join("oil_profile.png"),
+        &format!("Oil thickness along x at t = {t_end:.2} s"),
+        "x (m)",
+        "oil thickness (m)",
+        &[Series::new(
+            "",
+            profile.iter().map(|r| (r[0], r[1])).collect(),
+            Style::Line,
+        )],
+    )?;
+    let t = oil.column("t").unwrap_or_default();
+    let series: Vec<Series> = oil
+        .header()
+        .iter()
+        .filter(|h| h.ends_with("_percent"))
+        .filter_map(|h| {
+            let v = oil.column(h)?;
+            let label = h.trim_end_matches("_percent").replace('_', " ");
+            Some(Series::new(
+                label,
+                t.iter().copied().zip(v).collect(),
+                Style::Line,
+            ))
+        })
+        .collect();
+    if !series.is_empty() {
+        line_plot(
+            &out.join("oil.png"),
+            "Oil past the gates (share of the oil mass)",
+            "t (s)",
+            "oil past the gate (%)",
+            &series,
+        )?;
+    }
+    Ok(())
 }
 
 fn write_phase_tables(out: &Path, ids: &[(String, u8)], tables: &[CsvTable]) -> Result<()> {
@@ -486,6 +547,7 @@ fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
         phase: &ps.phase,
         kind: &kind,
         id: &ps.id,
+        body: &ps.body,
     };
     write_vtu(path, &frame, t).with_context(|| format!("writing {}", path.display()))
 }

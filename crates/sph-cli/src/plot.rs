@@ -1,11 +1,9 @@
-//! PNG line plots for the validation reports.
+//! PNG line plots: the oil diagnostics of a run, the sweep comparisons and the validation
+//! reports.
 //!
 //! Text is rendered with the DejaVu Sans font embedded in the binary (the `dejavu` crate), so
 //! plots look the same on every machine and need no system fonts. Files are written atomically:
 //! the image is encoded into a temporary file next to the target, synced and renamed over it.
-
-// A small general-purpose API: not every xtask command uses every item.
-#![allow(dead_code)]
 
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
@@ -22,7 +20,7 @@ pub const WIDTH: u32 = 900;
 pub const HEIGHT: u32 = 600;
 
 /// The font family used for all text; registered with plotters on first use.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Distinct, colour-blind friendly series colours (the Tableau 10 palette).
 const COLOURS: [RGBColor; 10] = [
@@ -128,7 +126,7 @@ pub fn line_plot(
 }
 
 /// Registers the embedded DejaVu fonts once per process.
-fn register_fonts() -> Result<()> {
+pub(crate) fn register_fonts() -> Result<()> {
     static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {

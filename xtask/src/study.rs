@@ -1,0 +1,476 @@
+//! The boom study (`cargo xtask boom-study`, the README's main job): the paper's oil-on-a-beach
+//! cases — no boom, and a fixed boom at skirt angles 0°, −30° and +30° — run at one resolution
+//! in parallel, with the share of the oil past x = 12.5 m at t = 10 s printed beside the
+//! paper's. With `--shifts`, every case is run again with the oil released ±Δx/2 off in x, for
+//! the sampling uncertainty of docs/validation.md. The `oil-beach` validation case runs the same
+//! study at its coarse resolution and checks it.
+
+use anyhow::{anyhow, bail, Context, Result};
+use sph_cli::case::{apply_overrides, load_case, Case};
+use sph_cli::output::atomic::write_atomic_string;
+use sph_cli::output::csv::CsvTable;
+use sph_cli::plot::{line_plot, Series, Style};
+use sph_cli::sim::{run, RunOptions, RunReport};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One case of the study and the paper's answer for it.
+pub struct StudyCase {
+    /// Case file stem in `cases/`.
+    pub name: &'static str,
+    /// Row label.
+    pub label: &'static str,
+    /// The paper's share of the oil past x = 12.5 m at t = 10 s (%).
+    pub paper_percent: f64,
+    /// The same as a count of the paper's 419 oil particles.
+    pub paper_count: u32,
+}
+
+/// The four cases, no boom first (model.md rows 4 and 5).
+pub const CASES: [StudyCase; 4] = [
+    StudyCase {
+        name: "oil-beach-no-boom",
+        label: "no boom",
+        paper_percent: 54.89,
+        paper_count: 230,
+    },
+    StudyCase {
+        name: "oil-beach-boom-0",
+        label: "boom θ = 0°",
+        paper_percent: 1.19,
+        paper_count: 5,
+    },
+    StudyCase {
+        name: "oil-beach-boom-minus30",
+        label: "boom θ = −30°",
+        paper_percent: 2.38,
+        paper_count: 10,
+    },
+    StudyCase {
+        name: "oil-beach-boom-plus30",
+        label: "boom θ = +30°",
+        paper_percent: 2.62,
+        paper_count: 11,
+    },
+];
+
+/// The time of the paper's answer (s).
+pub const T_PAPER: f64 = 10.0;
+
+/// How to run the study.
+#[derive(Clone, Debug)]
+pub struct StudyOptions {
+    /// Particle spacing (m).
+    pub dx: f64,
+    /// End time (s); `None`: the case files' (10 s).
+    pub end: Option<f64>,
+    /// Release offsets in x, in units of Δx (`[0.0]`: the release of the case files).
+    pub shifts: Vec<f64>,
+    /// Cases (indices into [`CASES`]).
+    pub cases: Vec<usize>,
+    /// Runs at once.
+    pub jobs: usize,
+    /// Threads in all.
+    pub threads: usize,
+    /// Output folder: one sub-folder per run.
+    pub out: PathBuf,
+    /// Write VTU files (and render them, when `render`).
+    pub vtu: bool,
+    /// Draw PNG snapshots and an animated GIF of each run.
+    pub render: bool,
+}
+
+/// What one run of the study gave.
+#[derive(Clone, Debug)]
+pub struct StudyRow {
+    /// Index into [`CASES`].
+    pub case: usize,
+    /// Release offset in x, in Δx.
+    pub shift: f64,
+    /// Oil particles.
+    pub oil_particles: usize,
+    /// Share of the oil mass past the gate at [`T_PAPER`] (%), its particle count, and the
+    /// under/over split (NaN without a boom).
+    pub at_paper: GateSample,
+    /// The same at the end time.
+    pub at_end: GateSample,
+    /// The largest number of oil particles found inside the boom at any sample (0 without a
+    /// boom).
+    pub max_inside: f64,
+    /// The passing share against time.
+    pub curve: Vec<(f64, f64)>,
+    /// Wall time (s), particles in all, particle-steps/s.
+    pub wall_s: f64,
+    /// Particles in all.
+    pub particles: usize,
+    /// Particle-steps per second.
+    pub particle_steps_per_s: f64,
+}
+
+/// The gate's figures at one time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct GateSample {
+    /// Time (s).
+    pub t: f64,
+    /// Share of the oil mass past the gate (%).
+    pub percent: f64,
+    /// Oil particles past the gate.
+    pub count: f64,
+    /// Share that went under the skirt (%; NaN without a boom).
+    pub under: f64,
+    /// Share that went over the freeboard (%; NaN without a boom).
+    pub over: f64,
+}
+
+/// Loads a study case at spacing `dx`, its oil released `shift`·Δx off in x, ending at `end`.
+pub fn load_study_case(
+    root: &Path,
+    k: usize,
+    dx: f64,
+    shift: f64,
+    end: Option<f64>,
+) -> Result<Case> {
+    let path = root.join("cases").join(format!("{}.ron", CASES[k].name));
+    let case = load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?;
+    let oil = case
+        .fluid
+        .blocks
+        .iter()
+        .position(|b| matches!(b, sph_cli::case::Block::Circle { .. }))
+        .ok_or_else(|| anyhow!("{}: no oil disc (a Circle block)", path.display()))?;
+    let cx = match &case.fluid.blocks[oil] {
+        sph_cli::case::Block::Circle { cx, .. } => *cx,
+        _ => unreachable!(),
+    };
+    let mut sets = vec![format!("fluid.dx={dx}")];
+    if shift != 0.0 {
+        sets.push(format!("fluid.blocks.{oil}.cx={}", cx + shift * dx));
+    }
+    if let Some(e) = end {
+        sets.push(format!("time.end={e}"));
+    }
+    apply_overrides(&case, &sets).map_err(|e| anyhow!("{}: {e}", path.display()))
+}
+
+fn run_label(k: usize, shift: f64) -> String {
+    if shift == 0.0 {
+        CASES[k].name.to_string()
+    } else {
+        format!("{}-shift{:+}", CASES[k].name, shift)
+    }
+}
+
+/// Runs the study; rows in the order of `opts.cases` × `opts.shifts`. A failed run stops
+/// nothing else and is returned as an error in its slot.
+pub fn run_study(root: &Path, opts: &StudyOptions) -> Vec<(String, Result<StudyRow>)> {
+    let jobs: Vec<(usize, f64)> = opts
+        .cases
+        .iter()
+        .flat_map(|&k| opts.shifts.iter().map(move |&s| (k, s)))
+        .collect();
+    let per = (opts.threads / opts.jobs.clamp(1, jobs.len().max(1))).max(1);
+    let results = sph_cli::jobs::run_queue(jobs.len(), opts.jobs, &|j| {
+        let (k, shift) = jobs[j];
+        let label = run_label(k, shift);
+        eprintln!("  start {label} (dx = {} m, {per} thread(s))", opts.dx);
+        let r = run_one(root, opts, k, shift, per);
+        match &r {
+            Ok(row) => eprintln!(
+                "  done  {label}: {:.1} % past the gate at t = {} s ({:.0} s)",
+                row.at_paper.percent, T_PAPER, row.wall_s
+            ),
+            Err(e) => eprintln!("  FAILED {label}: {e:#}"),
+        }
+        r
+    });
+    jobs.iter()
+        .zip(results)
+        .map(|(&(k, s), r)| (run_label(k, s), r.unwrap_or_else(|e| Err(anyhow!(e)))))
+        .collect()
+}
+
+fn run_one(
+    root: &Path,
+    opts: &StudyOptions,
+    k: usize,
+    shift: f64,
+    threads: usize,
+) -> Result<StudyRow> {
+    let case = load_study_case(root, k, opts.dx, shift, opts.end)?;
+    let dir = opts.out.join(run_label(k, shift));
+    let mut ro = RunOptions::new(&dir);
+    ro.threads = Some(threads);
+    ro.quiet = true;
+    ro.write_vtu = opts.vtu;
+    let t0 = Instant::now();
+    let report = run(&case, &ro, &mut |_| {})?;
+    let wall = t0.elapsed().as_secs_f64();
+    if opts.render && opts.vtu {
+        sph_cli::render::render(&dir, &Default::default())
+            .with_context(|| format!("rendering {}", dir.display()))?;
+    }
+    row_of(k, shift, &report, wall)
+}
+
+/// Reads the gate's figures of a finished run (the first gate of `oil.csv`).
+pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<StudyRow> {
+    let oil = &report.oil;
+    let gate = oil
+        .header()
+        .iter()
+        .find_map(|h| h.strip_suffix("_passed_percent"))
+        .ok_or_else(|| anyhow!("{}: the case has no oil gate", CASES[k].name))?
+        .to_string();
+    let col = |q: &str| oil.column(&format!("{gate}_{q}"));
+    let t = oil.column("t").unwrap_or_default();
+    let pct = col("passed_percent").unwrap_or_default();
+    let cnt = col("passed_count").unwrap_or_default();
+    let under = col("under_percent");
+    let over = col("over_percent");
+    let sample = |i: usize| GateSample {
+        t: t[i],
+        percent: pct[i],
+        count: cnt[i],
+        under: under.as_ref().map_or(f64::NAN, |v| v[i]),
+        over: over.as_ref().map_or(f64::NAN, |v| v[i]),
+    };
+    if t.is_empty() {
+        bail!("{}: oil.csv has no rows", CASES[k].name);
+    }
+    // the last sample at or before T_PAPER (samples fall on it within a step)
+    let ip = t.iter().rposition(|&v| v <= T_PAPER + 1e-3).unwrap_or(0);
+    let max_inside = col("inside_count").map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max));
+    let oil_particles = report
+        .phases
+        .iter()
+        .find(|(n, _)| n == "oil")
+        .and_then(|(_, tab)| tab.column("particles"))
+        .and_then(|v| v.first().copied())
+        .unwrap_or(f64::NAN) as usize;
+    Ok(StudyRow {
+        case: k,
+        shift,
+        oil_particles,
+        at_paper: sample(ip),
+        at_end: sample(t.len() - 1),
+        max_inside,
+        curve: t.iter().copied().zip(pct.iter().copied()).collect(),
+        wall_s: wall,
+        particles: report.summary.particles,
+        particle_steps_per_s: report.summary.particle_steps_per_s,
+    })
+}
+
+fn fmt_pct(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1}")
+    } else {
+        "–".into()
+    }
+}
+
+/// The study's table in Markdown: one row per run, beside the paper's figures.
+pub fn table(rows: &[(String, Result<StudyRow>)], dx: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Oil past x = 12.5 m at t = {T_PAPER} s, dx = {dx} m (share of the oil mass; particles past / oil particles)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| case | release shift | past (%) | particles past | under / over (%) | tunnelling (max inside) | paper (%) | paper (of 419) | end t (s) | past at end (%) | wall (s) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for (label, r) in rows {
+        match r {
+            Ok(r) => {
+                let c = &CASES[r.case];
+                let _ = writeln!(
+                    s,
+                    "| {} | {:+} dx | {} | {:.0} / {} | {} / {} | {:.0} | {:.2} | {} | {:.1} | {} | {:.0} |",
+                    c.label,
+                    r.shift,
+                    fmt_pct(r.at_paper.percent),
+                    r.at_paper.count,
+                    r.oil_particles,
+                    fmt_pct(r.at_paper.under),
+                    fmt_pct(r.at_paper.over),
+                    r.max_inside,
+                    c.paper_percent,
+                    c.paper_count,
+                    r.at_end.t,
+                    fmt_pct(r.at_end.percent),
+                    r.wall_s
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    s,
+                    "| {label} | failed: {} |||||||||| ",
+                    format!("{e:#}").replace('|', "/")
+                );
+            }
+        }
+    }
+    s
+}
+
+/// Writes `study.md`, `study.csv` and `passing.png` into `out`.
+pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    write_atomic_string(out.join("study.md"), &table(rows, dx))?;
+    let mut csv = CsvTable::new(&[
+        "case",
+        "shift_dx",
+        "t",
+        "passed_percent",
+        "passed_count",
+        "oil_particles",
+        "under_percent",
+        "over_percent",
+        "max_inside",
+        "paper_percent",
+        "end_t",
+        "end_passed_percent",
+        "wall_s",
+    ]);
+    let mut series = Vec::new();
+    for (label, r) in rows {
+        if let Ok(r) = r {
+            csv.push(vec![
+                r.case as f64,
+                r.shift,
+                r.at_paper.t,
+                r.at_paper.percent,
+                r.at_paper.count,
+                r.oil_particles as f64,
+                r.at_paper.under,
+                r.at_paper.over,
+                r.max_inside,
+                CASES[r.case].paper_percent,
+                r.at_end.t,
+                r.at_end.percent,
+                r.wall_s,
+            ]);
+            series.push(Series::new(label.clone(), r.curve.clone(), Style::Line));
+        }
+    }
+    csv.write(&out.join("study.csv"))?;
+    for (k, c) in CASES.iter().enumerate() {
+        if rows
+            .iter()
+            .any(|(_, r)| r.as_ref().is_ok_and(|r| r.case == k))
+        {
+            series.push(Series::new(
+                format!("paper, {}", c.label),
+                vec![(T_PAPER, c.paper_percent)],
+                Style::Markers,
+            ));
+        }
+    }
+    line_plot(
+        &out.join("passing.png"),
+        &format!("Oil past x = 12.5 m (dx = {dx} m)"),
+        "t (s)",
+        "oil past the gate (%)",
+        &series,
+    )
+}
+
+/// The command line of `cargo xtask boom-study`.
+pub struct Args {
+    /// Spacing (m).
+    pub dx: Option<f64>,
+    /// The case files' spacing.
+    pub full: bool,
+    /// End time (s).
+    pub end: Option<f64>,
+    /// Also the releases shifted by ±Δx/2.
+    pub shifts: bool,
+    /// Case file stems.
+    pub cases: Vec<String>,
+    /// Runs at once.
+    pub jobs: Option<usize>,
+    /// Threads in all.
+    pub threads: Option<usize>,
+    /// Output folder.
+    pub out: Option<PathBuf>,
+    /// No VTU, no pictures.
+    pub no_vtu: bool,
+}
+
+/// `cargo xtask boom-study`: runs, writes, prints; whether every run succeeded.
+pub fn main(a: Args) -> Result<bool> {
+    let root = crate::validate::root();
+    let dx = match (a.dx, a.full) {
+        (Some(d), _) => d,
+        (None, true) => {
+            let path = root.join("cases").join(format!("{}.ron", CASES[0].name));
+            load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?.fluid.dx
+        }
+        (None, false) => 0.1,
+    };
+    let cases: Vec<usize> = if a.cases.is_empty() {
+        (0..CASES.len()).collect()
+    } else {
+        a.cases
+            .iter()
+            .map(|n| {
+                CASES.iter().position(|c| c.name == n).ok_or_else(|| {
+                    anyhow!(
+                        "unknown study case `{n}`; known: {}",
+                        CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
+                    )
+                })
+            })
+            .collect::<Result<_>>()?
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = a.threads.unwrap_or(cores).max(1);
+    let shifts = if a.shifts {
+        vec![0.0, -0.5, 0.5]
+    } else {
+        vec![0.0]
+    };
+    let n_runs = cases.len() * shifts.len();
+    let out = a.out.unwrap_or_else(|| {
+        PathBuf::from("out")
+            .join("boom-study")
+            .join(format!("dx{dx}"))
+    });
+    let opts = StudyOptions {
+        dx,
+        end: a.end,
+        shifts,
+        cases,
+        jobs: a.jobs.unwrap_or(threads).min(n_runs),
+        threads,
+        out: out.clone(),
+        vtu: !a.no_vtu,
+        render: !a.no_vtu,
+    };
+    eprintln!(
+        "boom study: {n_runs} runs at dx = {dx} m, {} at once, into {}",
+        opts.jobs,
+        out.display()
+    );
+    let t0 = Instant::now();
+    let rows = run_study(&root, &opts);
+    write_outputs(&out, &rows, dx)?;
+    println!();
+    print!("{}", table(&rows, dx));
+    println!();
+    println!(
+        "{} runs in {:.0} s. Table: {}  curves: {}",
+        rows.len(),
+        t0.elapsed().as_secs_f64(),
+        out.join("study.md").display(),
+        out.join("passing.png").display()
+    );
+    println!(
+        "Per case in {}/<case>/: oil.csv, oil.png (passing share), oil_profile.png (oil along x), render/animation.gif and render/frame_*.png, particles.pvd (ParaView).",
+        out.display()
+    );
+    Ok(rows.iter().all(|(_, r)| r.is_ok()))
+}
