@@ -58,6 +58,10 @@ pub const CASES: [StudyCase; 4] = [
 /// The time of the paper's answer (s).
 pub const T_PAPER: f64 = 10.0;
 
+/// A time before the first waves reach the gate (s): their front, at the group velocity
+/// 1.64 m/s from the paddle after a period of ramp, reaches x = 12.5 m at about 8.5 s.
+pub const T_BEFORE_WAVES: f64 = 7.0;
+
 /// How to run the study.
 #[derive(Clone, Debug)]
 pub struct StudyOptions {
@@ -95,6 +99,8 @@ pub struct StudyRow {
     pub at_paper: GateSample,
     /// The same at the end time.
     pub at_end: GateSample,
+    /// The same at [`T_BEFORE_WAVES`].
+    pub before_waves: GateSample,
     /// The largest number of oil particles found inside the boom at any sample (0 without a
     /// boom).
     pub max_inside: f64,
@@ -238,8 +244,9 @@ pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<Stu
     if t.is_empty() {
         bail!("{}: oil.csv has no rows", CASES[k].name);
     }
-    // the last sample at or before T_PAPER (samples fall on it within a step)
-    let ip = t.iter().rposition(|&v| v <= T_PAPER + 1e-3).unwrap_or(0);
+    // the last sample at or before a time (samples fall on it within a step)
+    let at = |tt: f64| t.iter().rposition(|&v| v <= tt + 1e-3).unwrap_or(0);
+    let ip = at(T_PAPER);
     let max_inside = col("inside_count").map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max));
     let oil_particles = report
         .phases
@@ -254,6 +261,7 @@ pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<Stu
         oil_particles,
         at_paper: sample(ip),
         at_end: sample(t.len() - 1),
+        before_waves: sample(at(T_BEFORE_WAVES)),
         max_inside,
         curve: t.iter().copied().zip(pct.iter().copied()).collect(),
         wall_s: wall,
@@ -279,16 +287,16 @@ pub fn table(rows: &[(String, Result<StudyRow>)], dx: f64) -> String {
     );
     let _ = writeln!(
         s,
-        "| case | release shift | past (%) | particles past | under / over (%) | tunnelling (max inside) | paper (%) | paper (of 419) | end t (s) | past at end (%) | wall (s) |"
+        "| case | release shift | past (%) | particles past | under / over (%) | past at t = {T_BEFORE_WAVES} s, before the waves (%) | tunnelling (max inside) | paper (%) | paper (of 419) | end t (s) | past at end (%) | wall (s) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (label, r) in rows {
         match r {
             Ok(r) => {
                 let c = &CASES[r.case];
                 let _ = writeln!(
                     s,
-                    "| {} | {:+} dx | {} | {:.0} / {} | {} / {} | {:.0} | {:.2} | {} | {:.1} | {} | {:.0} |",
+                    "| {} | {:+} dx | {} | {:.0} / {} | {} / {} | {} | {:.0} | {:.2} | {} | {:.1} | {} | {:.0} |",
                     c.label,
                     r.shift,
                     fmt_pct(r.at_paper.percent),
@@ -296,6 +304,7 @@ pub fn table(rows: &[(String, Result<StudyRow>)], dx: f64) -> String {
                     r.oil_particles,
                     fmt_pct(r.at_paper.under),
                     fmt_pct(r.at_paper.over),
+                    fmt_pct(r.before_waves.percent),
                     r.max_inside,
                     c.paper_percent,
                     c.paper_count,
@@ -307,7 +316,7 @@ pub fn table(rows: &[(String, Result<StudyRow>)], dx: f64) -> String {
             Err(e) => {
                 let _ = writeln!(
                     s,
-                    "| {label} | failed: {} |||||||||| ",
+                    "| {label} | failed: {} ||||||||||| ",
                     format!("{e:#}").replace('|', "/")
                 );
             }
@@ -330,6 +339,7 @@ pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -
         "under_percent",
         "over_percent",
         "max_inside",
+        "before_waves_percent",
         "paper_percent",
         "end_t",
         "end_passed_percent",
@@ -348,6 +358,7 @@ pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -
                 r.at_paper.under,
                 r.at_paper.over,
                 r.max_inside,
+                r.before_waves.percent,
                 CASES[r.case].paper_percent,
                 r.at_end.t,
                 r.at_end.percent,

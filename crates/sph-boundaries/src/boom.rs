@@ -84,6 +84,31 @@ impl Boom {
         inside
     }
 
+    /// How far (x, z) is inside the boom's outline (m): the distance to the nearest face, ≤ 0
+    /// outside (then −distance).
+    pub fn depth_inside(&self, x: f64, z: f64) -> f64 {
+        let pts = self.outline();
+        let d = pts
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let (ex, ez) = (b.x - a.x, b.y - a.y);
+                let l2 = ex * ex + ez * ez;
+                let s = if l2 > 0.0 {
+                    (((x - a.x) * ex + (z - a.y) * ez) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                ((x - a.x - s * ex).powi(2) + (z - a.y - s * ez).powi(2)).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min);
+        if self.contains(x, z) {
+            d
+        } else {
+            -d
+        }
+    }
+
     /// The boundary particles of the boom, `layers` rows inside its faces at spacing `dx`.
     pub fn particles(&self, dx: f64, layers: u32) -> Vec<crate::walls::WallParticle> {
         WallSet::new(vec![self.wall_line()])
@@ -121,6 +146,18 @@ mod tests {
         assert!(boom(-30.0).outline()[3].x < 12.5);
         assert!(b.contains(12.5, 2.6) && b.contains(mid.x, mid.y + 0.05));
         assert!(!b.contains(12.5 - 0.3, 2.0) && !b.contains(12.5, 3.0));
+    }
+
+    #[test]
+    fn depth_inside_is_the_distance_to_the_nearest_face() {
+        let b = boom(0.0);
+        // the middle of the 0.25 m thickness, well below the top: 0.125 m from both sides
+        assert!((b.depth_inside(12.5, 2.5) - 0.125).abs() < 1e-12);
+        assert!((b.depth_inside(12.4, 2.5) - 0.025).abs() < 1e-12);
+        // outside: minus the distance to the upstream face
+        assert!((b.depth_inside(12.3, 2.5) + 0.075).abs() < 1e-12);
+        // below the skirt's bottom (z = 1.9)
+        assert!((b.depth_inside(12.5, 1.8) + 0.1).abs() < 1e-12);
     }
 
     #[test]

@@ -12,6 +12,7 @@ mod oil_plume;
 mod phases;
 mod report;
 mod square_droplet;
+mod towing;
 mod waves;
 
 pub use report::{Check, Metric, Outcome};
@@ -117,6 +118,15 @@ pub const CASES: &[ValidationCase] = &[
         default: true,
         run: oil_beach::run_case,
     },
+    ValidationCase {
+        name: "boom-towing",
+        file: "boom-towing",
+        description:
+            "a boom towed against an oil slick: the escaped share (--full: U = 0.1-0.6 m/s)",
+        coarsen: 2.5,
+        default: true,
+        run: towing::run_case,
+    },
 ];
 
 /// What a case's runner gets.
@@ -207,13 +217,19 @@ pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool>
         let wall = t0.elapsed().as_secs_f64();
         let ok = report::finish(vc.name, &ctx, &outcome, wall)?;
         all_ok &= ok;
+        // one run in run/, or several in sub-folders of the case's folder
+        let pvd = dir.join("run").join("particles.pvd");
+        let paraview = if pvd.exists() {
+            pvd.display().to_string()
+        } else {
+            format!("{}/*/particles.pvd", dir.display())
+        };
         lines.push(format!(
-            "{:<14} {}  ({:.0} s)  report: {}  ParaView: {}",
+            "{:<14} {}  ({:.0} s)  report: {}  ParaView: {paraview}",
             vc.name,
             if ok { "PASS" } else { "FAIL" },
             wall,
             dir.join("report.md").display(),
-            dir.join("run").join("particles.pvd").display()
         ));
     }
     println!();

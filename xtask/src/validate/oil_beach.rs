@@ -7,7 +7,7 @@
 //! inside a boom (tunnelling), and each boom passes less oil than no boom.
 
 use super::{Check, Ctx, Metric, Outcome};
-use crate::study::{run_study, write_outputs, StudyOptions, CASES, T_PAPER};
+use crate::study::{run_study, write_outputs, StudyOptions, CASES, T_BEFORE_WAVES, T_PAPER};
 use anyhow::Result;
 
 /// Short metric prefixes of the four cases.
@@ -17,7 +17,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let dx = ctx.case.fluid.dx;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let threads = ctx.threads.unwrap_or(cores).max(1);
-    let runs = ctx.dir.join("runs");
+    let runs = ctx.dir.clone();
     let opts = StudyOptions {
         dx,
         end: None,
@@ -61,6 +61,13 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             "",
             0,
             &format!("of {} oil particles", r.oil_particles),
+        ));
+        out.metrics.push(Metric::new(
+            &format!("{short}_before_waves_percent"),
+            r.before_waves.percent,
+            "%",
+            0,
+            &format!("past at t = {T_BEFORE_WAVES} s, before the first waves reach the gate"),
         ));
         if r.case == 0 {
             no_boom = Some(a.percent);

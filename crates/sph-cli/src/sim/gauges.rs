@@ -16,8 +16,9 @@
 //!
 //! Oil (every phase but the first) at the gates (`output.gates` and every boom's x, moving with
 //! a towed boom): the share of the oil mass beyond the gate (%), the number of oil particles
-//! beyond it, and for a boom the number of oil particles inside its outline (tunnelling, which
-//! must stay zero) and the split of the passing oil into what went under the skirt and what
+//! beyond it, and for a boom the number of oil particles inside its body (tunnelling, which
+//! must stay zero: inside its outline by more than Δx/2, past the first row of its particles;
+//! a fluid particle closer to a face than that sits in the ordinary fluid–wall gap) and the split of the passing oil into what went under the skirt and what
 //! went over the freeboard. An oil particle's route is decided at the first sample that finds
 //! it beyond the boom's gate: below the boom's waterline point (moving with the boom) it went
 //! under, at or above it over. Oil that starts beyond a gate has no route and counts in
@@ -200,9 +201,10 @@ pub fn oil_row(
         if let Some(k) = gate.moves_with.filter(|_| gate.is_boom) {
             let b = built.bodies[k].boom.expect("a boom body");
             let [dx, dz, _, _] = built.bodies[k].law.at(t);
+            // past the first row of the boom's particles, Δx/2 inside its faces
             let inside = oil
                 .iter()
-                .filter(|&&i| b.contains(ps.x[i] - dx, ps.z[i] - dz))
+                .filter(|&&i| b.depth_inside(ps.x[i] - dx, ps.z[i] - dz) > 0.5 * built.params.dx)
                 .count();
             row.push(inside as f64);
             let route = &mut routes.routes[g];
