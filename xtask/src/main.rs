@@ -38,35 +38,7 @@ enum Command {
     /// 0°, −30° and +30°, in parallel; prints the share of the oil past x = 12.5 m at t = 10 s
     /// beside the paper's, writes out/boom-study/ (study.md, study.csv, passing.png, and per
     /// case: oil.csv, oil.png, oil_profile.png, render/animation.gif, particles.pvd).
-    BoomStudy {
-        /// Particle spacing (m); default 0.1 (0.05 with --full).
-        #[arg(long)]
-        dx: Option<f64>,
-        /// Run at the case files' resolution (dx = 0.05 m, docs/validation.md).
-        #[arg(long)]
-        full: bool,
-        /// End time (s); default 10 (the paper's time).
-        #[arg(long)]
-        end: Option<f64>,
-        /// Also run every case with the oil released ±dx/2 off in x (the sampling uncertainty).
-        #[arg(long)]
-        shifts: bool,
-        /// Only these cases (file stems, comma-separated; default all four).
-        #[arg(long, value_delimiter = ',')]
-        cases: Vec<String>,
-        /// Runs at once (default: as many as cores, at most the number of runs).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Threads in all (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Output folder (default out/boom-study/dx<dx>).
-        #[arg(long)]
-        out: Option<std::path::PathBuf>,
-        /// Neither VTU files nor pictures.
-        #[arg(long)]
-        no_vtu: bool,
-    },
+    BoomStudy(study::Args),
     /// Throughput benchmark on cases/bench-dambreak.ron.
     Bench {
         /// Particle spacings (m).
@@ -104,27 +76,7 @@ fn main() -> ExitCode {
             validate::run(&cases, full, threads)
         }
         Command::Bench { dx, threads, end } => bench::run(&dx, &threads, end),
-        Command::BoomStudy {
-            dx,
-            full,
-            end,
-            shifts,
-            cases,
-            jobs,
-            threads,
-            out,
-            no_vtu,
-        } => study::main(study::Args {
-            dx,
-            full,
-            end,
-            shifts,
-            cases,
-            jobs,
-            threads,
-            out,
-            no_vtu,
-        }),
+        Command::BoomStudy(args) => study::main(args),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

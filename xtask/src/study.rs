@@ -390,24 +390,34 @@ pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -
 }
 
 /// The command line of `cargo xtask boom-study`.
+#[derive(clap::Args)]
 pub struct Args {
-    /// Spacing (m).
+    /// Particle spacing (m); default 0.1 (0.05 with --full).
+    #[arg(long)]
     pub dx: Option<f64>,
-    /// The case files' spacing.
+    /// Run at the case files' resolution (dx = 0.05 m, docs/validation.md).
+    #[arg(long)]
     pub full: bool,
-    /// End time (s).
+    /// End time (s); default 10 (the paper's time).
+    #[arg(long)]
     pub end: Option<f64>,
-    /// Also the releases shifted by ±Δx/2.
+    /// Also run every case with the oil released ±dx/2 off in x (the sampling uncertainty).
+    #[arg(long)]
     pub shifts: bool,
-    /// Case file stems.
+    /// Only these cases (file stems, comma-separated; default all four).
+    #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
-    /// Runs at once.
+    /// Runs at once (default: as many as cores, at most the number of runs).
+    #[arg(long)]
     pub jobs: Option<usize>,
-    /// Threads in all.
+    /// Threads in all (default: all cores).
+    #[arg(long)]
     pub threads: Option<usize>,
-    /// Output folder.
+    /// Output folder (default out/boom-study/dx<dx>).
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// No VTU, no pictures.
+    /// Neither VTU files nor pictures.
+    #[arg(long)]
     pub no_vtu: bool,
 }
 

@@ -5,11 +5,11 @@
 //! plots look the same on every machine and need no system fonts. Files are written atomically:
 //! the image is encoded into a temporary file next to the target, synced and renamed over it.
 
-use std::fs::{self, File};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::fs;
+use std::path::Path;
 use std::sync::OnceLock;
 
+use crate::output::atomic::write_atomic_via;
 use anyhow::{anyhow, bail, Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -89,40 +89,14 @@ pub fn line_plot(
 ) -> Result<()> {
     register_fonts()?;
 
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("plot path {} has no file name", path.display()))?
-        .to_string_lossy()
-        .into_owned();
-    fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-
-    // The image crate picks the encoder from the extension, so the temporary name ends in
-    // `.png` whatever the target is called.
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let tmp = dir.join(format!(
-        ".{file_name}.tmp{}.{}.png",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-
-    let result = draw(&tmp, title, x_label, y_label, series)
-        .and_then(|()| {
-            File::open(&tmp)
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("syncing {}", tmp.display()))
-        })
-        .and_then(|()| {
-            fs::rename(&tmp, path)
-                .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
-        });
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    result.with_context(|| format!("writing plot {}", path.display()))
+    // the image crate picks the encoder from the extension of the temporary name
+    write_atomic_via(path, "png", |tmp| {
+        draw(tmp, title, x_label, y_label, series)
+    })
+    .with_context(|| format!("writing plot {}", path.display()))
 }
 
 /// Registers the embedded DejaVu fonts once per process.
@@ -326,6 +300,8 @@ fn draw(target: &Path, title: &str, x_label: &str, y_label: &str, series: &[Seri
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicU64, Ordering};
 
     struct TmpDir(PathBuf);
 

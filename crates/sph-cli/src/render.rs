@@ -27,6 +27,7 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 use vtkio::model::{Attribute, DataSet, Vtk};
 
+use crate::output::atomic::write_atomic_via;
 use crate::output::read_csv;
 use crate::plot::{register_fonts, FONT};
 
@@ -819,44 +820,9 @@ fn fill_rect(buf: &mut [u8], w: u32, (x0, y0, x1, y1): (i64, i64, i64, i64), c: 
     }
 }
 
-/// Writes `path` atomically: `write` fills a temporary file `.{name}.tmp{pid}.{n}.{ext}` in the
-/// same folder (the extension lets the image encoder pick the format), which is then synced and
-/// renamed over `path`; on error the temporary file is removed.
-fn write_atomically(path: &Path, ext: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("{} has no file name", path.display()))?
-        .to_string_lossy()
-        .into_owned();
-    let tmp = dir.join(format!(
-        ".{name}.tmp{}.{}.{ext}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = write(&tmp)
-        .and_then(|()| {
-            File::open(&tmp)
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("syncing {}", tmp.display()))
-        })
-        .and_then(|()| {
-            fs::rename(&tmp, path)
-                .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
-        });
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("writing {}", path.display()))
-}
-
 /// Writes an RGB buffer as a PNG at `path` (atomically).
 fn write_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<()> {
-    write_atomically(path, "png", |tmp| {
+    write_atomic_via(path, "png", |tmp| {
         let mut backend = BitMapBackend::new(tmp, (w, h));
         backend
             .blit_bitmap((0, 0), (w, h), rgb)

@@ -114,6 +114,47 @@ fn sync_dir(dir: &Path) {
     let _ = dir;
 }
 
+/// Writes `path` atomically: `write` fills a temporary file `.{name}.tmp{pid}.{n}.{ext}` in the
+/// same folder (the extension lets the image encoder pick the format), which is then synced and
+/// renamed over `path`; on error the temporary file is removed. For writers that want a path
+/// (image encoders), where [`write_atomic`] hands out a stream.
+pub fn write_atomic_via(
+    path: &Path,
+    ext: &str,
+    write: impl FnOnce(&Path) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    use anyhow::{anyhow, Context};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| anyhow!("{} has no file name", path.display()))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = dir.join(format!(
+        ".{name}.tmp{}.{}.{ext}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let result = write(&tmp)
+        .and_then(|()| {
+            File::open(&tmp)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("syncing {}", tmp.display()))
+        })
+        .and_then(|()| {
+            fs::rename(&tmp, path)
+                .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+        });
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))
+}
+
 #[cfg(test)]
 pub(crate) mod test_dir {
     //! A self-removing scratch directory for the output writers' tests.

@@ -182,7 +182,8 @@ pub fn oil_row(
     let total: f64 = oil.iter().map(|&i| ps.mass[i]).sum();
     let percent = |m: f64| {
         if total > 0.0 {
-            100.0 * m / total
+            // + 0.0: an empty sum is −0.0, which would print as "-0"
+            100.0 * m / total + 0.0
         } else {
             f64::NAN
         }
