@@ -10,6 +10,7 @@ use sph_cli::case::{apply_overrides, load_case, Case};
 use sph_cli::output::atomic::write_atomic_string;
 use sph_cli::output::csv::CsvTable;
 use sph_cli::plot::{line_plot, Series, Style};
+use sph_cli::sim::gauges::first_gate;
 use sph_cli::sim::{run, RunOptions, RunReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -139,16 +140,16 @@ pub fn load_study_case(
 ) -> Result<Case> {
     let path = root.join("cases").join(format!("{}.ron", CASES[k].name));
     let case = load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?;
-    let oil = case
+    let (oil, cx) = case
         .fluid
         .blocks
         .iter()
-        .position(|b| matches!(b, sph_cli::case::Block::Circle { .. }))
+        .enumerate()
+        .find_map(|(k, b)| match b {
+            sph_cli::case::Block::Circle { cx, .. } => Some((k, *cx)),
+            _ => None,
+        })
         .ok_or_else(|| anyhow!("{}: no oil disc (a Circle block)", path.display()))?;
-    let cx = match &case.fluid.blocks[oil] {
-        sph_cli::case::Block::Circle { cx, .. } => *cx,
-        _ => unreachable!(),
-    };
     let mut sets = vec![format!("fluid.dx={dx}")];
     if shift != 0.0 {
         sets.push(format!("fluid.blocks.{oil}.cx={}", cx + shift * dx));
@@ -222,12 +223,8 @@ fn run_one(
 /// Reads the gate's figures of a finished run (the first gate of `oil.csv`).
 pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<StudyRow> {
     let oil = &report.oil;
-    let gate = oil
-        .header()
-        .iter()
-        .find_map(|h| h.strip_suffix("_passed_percent"))
-        .ok_or_else(|| anyhow!("{}: the case has no oil gate", CASES[k].name))?
-        .to_string();
+    let (_, gate) = first_gate(oil.header())
+        .ok_or_else(|| anyhow!("{}: the case has no oil gate", CASES[k].name))?;
     let col = |q: &str| oil.column(&format!("{gate}_{q}"));
     let t = oil.column("t").unwrap_or_default();
     let pct = col("passed_percent").unwrap_or_default();

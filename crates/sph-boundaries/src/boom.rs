@@ -87,21 +87,9 @@ impl Boom {
     /// How far (x, z) is inside the boom's outline (m): the distance to the nearest face, ≤ 0
     /// outside (then −distance).
     pub fn depth_inside(&self, x: f64, z: f64) -> f64 {
-        let pts = self.outline();
-        let d = pts
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (w[0], w[1]);
-                let (ex, ez) = (b.x - a.x, b.y - a.y);
-                let l2 = ex * ex + ez * ez;
-                let s = if l2 > 0.0 {
-                    (((x - a.x) * ex + (z - a.y) * ez) / l2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                ((x - a.x - s * ex).powi(2) + (z - a.y - s * ez).powi(2)).sqrt()
-            })
-            .fold(f64::INFINITY, f64::min);
+        let d = WallSet::new(vec![self.wall_line()])
+            .query(Point2::new(x, z))
+            .map_or(f64::INFINITY, |q| q.distance);
         if self.contains(x, z) {
             d
         } else {

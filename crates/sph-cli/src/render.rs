@@ -435,15 +435,11 @@ impl OilShare {
         let Some(jt) = header.iter().position(|h| h == "t") else {
             bail!("{}: no `t` column", path.display());
         };
-        let Some((jp, gate)) = header
-            .iter()
-            .enumerate()
-            .find_map(|(j, h)| Some((j, h.strip_suffix("_passed_percent")?)))
-        else {
+        let Some((jp, gate)) = crate::sim::gauges::first_gate(&header) else {
             return Ok(None);
         };
         Ok(Some(OilShare {
-            gate: gate.to_string(),
+            gate,
             rows: rows.iter().map(|r| (r[jt], r[jp])).collect(),
         }))
     }

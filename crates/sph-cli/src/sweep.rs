@@ -472,9 +472,7 @@ impl Passing {
     /// The first gate's passing share and count in an `oil` table; `None` without a gate or
     /// a row.
     pub fn from_oil(oil: &CsvTable) -> Option<Passing> {
-        let suffix = "_passed_percent";
-        let j = oil.header().iter().position(|h| h.ends_with(suffix))?;
-        let gate = oil.header()[j][..oil.header()[j].len() - suffix.len()].to_string();
+        let (j, gate) = crate::sim::gauges::first_gate(oil.header())?;
         let jc = oil
             .header()
             .iter()

@@ -120,7 +120,6 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         runs.display()
     ));
     if let Some(Ok(r)) = rows.first().map(|(_, r)| r) {
-        out.summary = None;
         out.notes.push(format!(
             "{} particles in the no-boom run, {:.3e} particle-steps/s.",
             r.particles, r.particle_steps_per_s

@@ -163,6 +163,15 @@ impl OilRoutes {
     }
 }
 
+/// The first oil gate of an `oil.csv` header: the index of its `<gate>_passed_percent` column
+/// and the gate's name; `None` without a gate.
+pub fn first_gate(header: &[String]) -> Option<(usize, String)> {
+    header
+        .iter()
+        .enumerate()
+        .find_map(|(j, h)| Some((j, h.strip_suffix("_passed_percent")?.to_string())))
+}
+
 /// One row of `oil.csv`; updates `routes` (the first sample marks the oil already beyond a
 /// gate as [`ROUTE_START`]).
 pub fn oil_row(
