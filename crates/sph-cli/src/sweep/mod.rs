@@ -1,0 +1,604 @@
+//! `sph sweep`: one case run over a list or a range of values of any case field, several runs
+//! at once within a thread budget, each into its own folder, then a summary table
+//! (`sweep.csv`, `sweep.md`) and a comparison plot of the oil passing the first gate
+//! (`passing.png`).
+//!
+//! A `--set FIELD=VALUE` item of a sweep is either fixed (one value, applied to every run) or
+//! a *dimension*: `FIELD=V1,V2,...` (split at top-level commas only, so RON values such as
+//! `Circle(phase: "oil", cx: 1, cz: 2, radius: 0.1)` or `[1, 2]` stay whole) or
+//! `FIELD=A:B:STEP` (an inclusive numeric range; list items and ranges mix:
+//! `FIELD=0:1:0.5,2`). Several dimensions give the Cartesian product, the first dimension
+//! varying slowest. [`SweepSpec`] parses the items and lists the runs ([`SweepPoint`]);
+//! [`sweep`] loads every run's case, runs them and writes the outputs.
+
+use std::fmt::{self, Write as _};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use crate::case::{load_case, Case};
+use crate::output::atomic::write_atomic_string;
+use crate::output::csv::CsvTable;
+use crate::plot::{line_plot, Series, Style};
+use crate::sim::{run, RunOptions};
+
+mod spec;
+
+pub use spec::{
+    expand_range, expand_values, file_safe, format_number, split_top_level, Dimension, SweepPoint,
+    SweepSpec, MAX_RANGE_VALUES, MAX_RUNS,
+};
+
+/// How to sweep.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// The case file (RON).
+    pub case: PathBuf,
+    /// The `--set` items: fixed ones and dimensions (see the module docs).
+    pub sets: Vec<String>,
+    /// Output folder (default `out/<case name>-sweep`); run `L` goes to `<out>/L/`.
+    pub out: Option<PathBuf>,
+    /// Runs at once (default: the number of runs or the cores, whichever is fewer).
+    pub jobs: Option<usize>,
+    /// Total thread budget (default: all cores); each run gets `max(1, threads / jobs)`.
+    pub threads: Option<usize>,
+    /// Write VTU snapshots in every run.
+    pub write_vtu: bool,
+}
+
+impl SweepOptions {
+    /// A sweep of `case` over `sets` with the defaults: output in `out/<case name>-sweep`,
+    /// as many jobs as runs or cores, all cores, VTU written.
+    pub fn new(case: impl Into<PathBuf>, sets: &[String]) -> Self {
+        SweepOptions {
+            case: case.into(),
+            sets: sets.to_vec(),
+            out: None,
+            jobs: None,
+            threads: None,
+            write_vtu: true,
+        }
+    }
+}
+
+/// The oil past the first gate of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Passing {
+    /// The gate's name (the first `oil.csv` column ending in `_passed_percent`, less that).
+    pub gate: String,
+    /// Share of the oil mass past the gate at the end time (%).
+    pub percent: f64,
+    /// Oil particles past the gate at the end time (where `oil.csv` has a
+    /// `<gate>_passed_count` column).
+    pub count: Option<f64>,
+    /// `(t, percent)` at every sample.
+    pub curve: Vec<(f64, f64)>,
+}
+
+impl Passing {
+    /// The first gate's passing share and count in an `oil` table; `None` without a gate or
+    /// a row.
+    pub fn from_oil(oil: &CsvTable) -> Option<Passing> {
+        let (j, gate) = crate::sim::gauges::first_gate(oil.header())?;
+        let jc = oil
+            .header()
+            .iter()
+            .position(|h| *h == format!("{gate}_passed_count"));
+        let jt = oil.header().iter().position(|h| h == "t").unwrap_or(0);
+        let last = oil.rows().last()?;
+        Some(Passing {
+            percent: last[j],
+            count: jc.map(|c| last[c]),
+            curve: oil.rows().iter().map(|r| (r[jt], r[j])).collect(),
+            gate,
+        })
+    }
+}
+
+/// What a successful run gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunStats {
+    /// Simulated end time (s).
+    pub simulated_time_s: f64,
+    /// Particles (fluid and boundary).
+    pub particles: usize,
+    /// Time-loop throughput (particle-steps per second).
+    pub particle_steps_per_s: f64,
+    /// The oil past the first gate; `None` when the case has no oil gate.
+    pub passing: Option<Passing>,
+}
+
+/// One run of a sweep and how it went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRun {
+    /// The run's label (its folder name).
+    pub label: String,
+    /// The value of each dimension.
+    pub values: Vec<String>,
+    /// Its output folder.
+    pub out_dir: PathBuf,
+    /// The results, or the error (from loading the case, from the run, or a panic) on one
+    /// line.
+    pub outcome: Result<RunStats, String>,
+    /// Wall time of the run, set-up included (s); 0 for a case that did not load.
+    pub wall_time_s: f64,
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepReport {
+    /// The case's name.
+    pub case_name: String,
+    /// The output folder.
+    pub out_dir: PathBuf,
+    /// The swept fields.
+    pub dimensions: Vec<Dimension>,
+    /// Every run, in sweep order.
+    pub runs: Vec<SweepRun>,
+    /// Runs at once.
+    pub jobs: usize,
+    /// Threads per run.
+    pub threads_per_run: usize,
+    /// The Markdown table (also in `sweep.md`).
+    pub table: String,
+    /// Whether `passing.png` was written.
+    pub plotted: bool,
+}
+
+impl SweepReport {
+    /// Whether every run succeeded.
+    pub fn all_ok(&self) -> bool {
+        self.runs.iter().all(|r| r.outcome.is_ok())
+    }
+
+    /// The number of failed runs.
+    pub fn failed(&self) -> usize {
+        self.runs.iter().filter(|r| r.outcome.is_err()).count()
+    }
+}
+
+/// Why a sweep could not be done.
+#[derive(Debug)]
+pub enum SweepError {
+    /// Bad arguments: a malformed `--set`, `--jobs 0`, or no run's case loads (`sph sweep`
+    /// exits with status 2).
+    Arguments(String),
+    /// The summary outputs could not be written.
+    Output(String),
+}
+
+impl fmt::Display for SweepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SweepError::Arguments(m) | SweepError::Output(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for SweepError {}
+
+/// A multi-line message on one line (lines trimmed, joined by `; `).
+fn one_line(msg: &str) -> String {
+    msg.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The number of cores.
+fn cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// Runs a sweep: parses the `--set` items, loads every run's case (a case that does not load
+/// is reported at once through `progress` and its run marked failed), runs the valid ones
+/// `jobs` at a time (quiet, each into `<out>/<label>/`; a failing or panicking run does not
+/// stop the others), then writes `sweep.csv`, `sweep.md` and `passing.png` into the output
+/// folder. `progress` receives one line when the sweep starts and when each run starts and
+/// ends; it is called from the worker threads.
+///
+/// # Errors
+///
+/// [`SweepError::Arguments`] for malformed `--set` items, `--jobs 0` or `--threads 0`, or when
+/// no run's case loads (then nothing is run or written); [`SweepError::Output`] when the
+/// summary files cannot be written.
+pub fn sweep(
+    opts: &SweepOptions,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<SweepReport, SweepError> {
+    let spec = SweepSpec::parse(&opts.sets).map_err(SweepError::Arguments)?;
+    if opts.jobs == Some(0) {
+        return Err(SweepError::Arguments("--jobs must be at least 1".into()));
+    }
+    if opts.threads == Some(0) {
+        return Err(SweepError::Arguments("--threads must be at least 1".into()));
+    }
+    let points = spec.points();
+    let cases: Vec<Result<Case, String>> = points
+        .iter()
+        .map(|p| load_case(&opts.case, &p.sets).map_err(|e| e.to_string()))
+        .collect();
+    let n_ok = cases.iter().filter(|c| c.is_ok()).count();
+    if n_ok == 0 {
+        let mut errors: Vec<String> = Vec::new();
+        for (p, c) in points.iter().zip(&cases) {
+            if let Err(e) = c {
+                if points.len() == 1 {
+                    errors.push(e.clone());
+                } else if !errors.iter().any(|x| x.ends_with(e.as_str())) {
+                    errors.push(format!("run {}: {e}", p.label));
+                }
+            }
+        }
+        return Err(SweepError::Arguments(format!(
+            "no run of the sweep has a valid case:\n{}",
+            errors.join("\n")
+        )));
+    }
+    let case_name = cases
+        .iter()
+        .find_map(|c| c.as_ref().ok())
+        .map(|c| c.name.clone())
+        .unwrap_or_default();
+    let out = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{case_name}-sweep")));
+    let jobs = opts.jobs.unwrap_or_else(cores).min(n_ok).max(1);
+    let budget = opts.threads.unwrap_or_else(cores);
+    let threads_per_run = (budget / jobs).max(1);
+    let n = points.len();
+    progress(&format!(
+        "sweep of {case_name}: {n} run{} ({} with an invalid case), {jobs} at a time with {threads_per_run} thread{} each, into {}",
+        if n == 1 { "" } else { "s" },
+        n - n_ok,
+        if threads_per_run == 1 { "" } else { "s" },
+        out.display()
+    ));
+    for (p, c) in points.iter().zip(&cases) {
+        if let Err(e) = c {
+            progress(&format!("{}: invalid case, not run:\n{e}", p.label));
+        }
+    }
+
+    let results: Mutex<Vec<Option<SweepRun>>> = Mutex::new(vec![None; n]);
+    for (k, (p, c)) in points.iter().zip(&cases).enumerate() {
+        if let Err(e) = c {
+            results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(SweepRun {
+                label: p.label.clone(),
+                values: p.values.clone(),
+                out_dir: out.join(&p.label),
+                outcome: Err(one_line(e)),
+                wall_time_s: 0.0,
+            });
+        }
+    }
+    let queue: Vec<usize> = (0..n).filter(|&k| cases[k].is_ok()).collect();
+    let started = AtomicUsize::new(0);
+    crate::jobs::run_queue(queue.len(), jobs, &|q| {
+        let k = queue[q];
+        let Ok(case) = &cases[k] else { return };
+        let p = &points[k];
+        let tag = format!(
+            "[{}/{}] {}",
+            started.fetch_add(1, Ordering::Relaxed) + 1,
+            queue.len(),
+            p.label
+        );
+        progress(&format!("{tag}: started"));
+        let r = run_one(case, p, &out, threads_per_run, opts.write_vtu);
+        progress(&format!("{tag}: {}", describe_end(&r)));
+        results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(r);
+    });
+    let runs: Vec<SweepRun> = results
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .into_iter()
+        .zip(&points)
+        .map(|(r, p)| {
+            r.unwrap_or_else(|| SweepRun {
+                label: p.label.clone(),
+                values: p.values.clone(),
+                out_dir: out.join(&p.label),
+                outcome: Err("the run did not report back".into()),
+                wall_time_s: 0.0,
+            })
+        })
+        .collect();
+
+    let mut report = SweepReport {
+        case_name,
+        out_dir: out,
+        dimensions: spec.dimensions.clone(),
+        runs,
+        jobs,
+        threads_per_run,
+        table: String::new(),
+        plotted: false,
+    };
+    report.table = markdown_table(&report);
+    write_outputs(&mut report, &spec, &opts.case)?;
+    Ok(report)
+}
+
+/// Runs one valid case into `<out>/<label>/`, catching errors and panics.
+fn run_one(case: &Case, p: &SweepPoint, out: &Path, threads: usize, write_vtu: bool) -> SweepRun {
+    let dir = out.join(&p.label);
+    let mut ro = RunOptions::new(&dir);
+    ro.threads = Some(threads);
+    ro.quiet = true;
+    ro.write_vtu = write_vtu;
+    let t0 = Instant::now();
+    let result = catch_unwind(AssertUnwindSafe(|| run(case, &ro, &mut |_| {})));
+    let wall_time_s = t0.elapsed().as_secs_f64();
+    let outcome = match result {
+        Ok(Ok(r)) => Ok(RunStats {
+            simulated_time_s: r.summary.simulated_time_s,
+            particles: r.summary.particles,
+            particle_steps_per_s: r.summary.particle_steps_per_s,
+            passing: Passing::from_oil(&r.oil),
+        }),
+        Ok(Err(e)) => Err(one_line(&format!("{e:#}"))),
+        Err(payload) => Err(format!(
+            "panicked: {}",
+            one_line(&crate::jobs::panic_message(&*payload))
+        )),
+    };
+    SweepRun {
+        label: p.label.clone(),
+        values: p.values.clone(),
+        out_dir: dir,
+        outcome,
+        wall_time_s,
+    }
+}
+
+/// The end of a run's progress line.
+fn describe_end(r: &SweepRun) -> String {
+    match &r.outcome {
+        Ok(s) => {
+            let mut m = format!(
+                "ok in {:.2} s, t = {:.4} s",
+                r.wall_time_s, s.simulated_time_s
+            );
+            if let Some(p) = &s.passing {
+                let _ = write!(m, ", {:.2} % of the oil past {}", p.percent, p.gate);
+            }
+            m
+        }
+        Err(e) => format!("failed after {:.2} s: {e}", r.wall_time_s),
+    }
+}
+
+/// The table's columns after the label and the swept fields.
+const COLUMNS: [&str; 8] = [
+    "status",
+    "simulated_time_s",
+    "gate",
+    "passed_percent",
+    "passed_count",
+    "wall_time_s",
+    "particles",
+    "particle_steps_per_s",
+];
+
+/// One run's cells for [`COLUMNS`]; `md` rounds the numbers for reading.
+fn cells(r: &SweepRun, md: bool) -> Vec<String> {
+    let status = match &r.outcome {
+        Ok(_) => "ok".to_string(),
+        Err(e) => format!("failed: {e}"),
+    };
+    let wall = if md {
+        format!("{:.2}", r.wall_time_s)
+    } else {
+        format!("{:.3}", r.wall_time_s)
+    };
+    let Ok(s) = &r.outcome else {
+        return vec![
+            status,
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            wall,
+            String::new(),
+            String::new(),
+        ];
+    };
+    let (gate, pct, count) = match &s.passing {
+        Some(p) => (
+            p.gate.clone(),
+            if md {
+                format!("{:.2}", p.percent)
+            } else {
+                format!("{}", p.percent)
+            },
+            p.count.map(|c| format!("{c}")).unwrap_or_default(),
+        ),
+        None => Default::default(),
+    };
+    vec![
+        status,
+        if md {
+            format!("{:.4}", s.simulated_time_s)
+        } else {
+            format!("{}", s.simulated_time_s)
+        },
+        gate,
+        pct,
+        count,
+        wall,
+        s.particles.to_string(),
+        if md {
+            format!("{:.3e}", s.particle_steps_per_s)
+        } else {
+            format!("{:.6e}", s.particle_steps_per_s)
+        },
+    ]
+}
+
+/// A CSV field, quoted when it holds a comma, a quote, a line break or edge spaces.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) || s.trim() != s {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// A Markdown table cell: `|` escaped, line breaks as spaces.
+fn md_cell(s: &str) -> String {
+    s.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// `sweep.csv`: one row per run.
+fn csv_text(report: &SweepReport) -> String {
+    let mut header = vec!["label".to_string()];
+    header.extend(report.dimensions.iter().map(|d| d.field.clone()));
+    header.extend(COLUMNS.iter().map(|c| c.to_string()));
+    let mut text = header
+        .iter()
+        .map(|h| csv_field(h))
+        .collect::<Vec<_>>()
+        .join(",");
+    text.push('\n');
+    for r in &report.runs {
+        let mut row = vec![r.label.clone()];
+        row.extend(r.values.iter().cloned());
+        row.extend(cells(r, false));
+        text.push_str(
+            &row.iter()
+                .map(|c| csv_field(c))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        text.push('\n');
+    }
+    text
+}
+
+/// The Markdown table of a sweep, one row per run.
+pub fn markdown_table(report: &SweepReport) -> String {
+    let mut header = vec!["run".to_string()];
+    header.extend(report.dimensions.iter().map(|d| format!("`{}`", d.field)));
+    header.extend(
+        [
+            "status",
+            "t end (s)",
+            "gate",
+            "oil past (%)",
+            "oil past (particles)",
+            "wall (s)",
+            "particles",
+            "particle-steps/s",
+        ]
+        .map(String::from),
+    );
+    let ncol = header.len();
+    let line = |cells: &[String]| {
+        format!(
+            "| {} |\n",
+            cells
+                .iter()
+                .map(|c| md_cell(c))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        )
+    };
+    let mut text = line(&header);
+    let numeric = |j: usize| j > report.dimensions.len() + 1 && j != report.dimensions.len() + 3;
+    text.push_str(&format!(
+        "|{}|\n",
+        (0..ncol)
+            .map(|j| if numeric(j) { "---:" } else { "---" })
+            .collect::<Vec<_>>()
+            .join("|")
+    ));
+    for r in &report.runs {
+        let mut row = vec![r.label.clone()];
+        row.extend(r.values.iter().cloned());
+        row.extend(cells(r, true));
+        text.push_str(&line(&row));
+    }
+    text
+}
+
+/// Writes `sweep.csv`, `sweep.md` and (when a successful run has an oil gate) `passing.png`.
+fn write_outputs(
+    report: &mut SweepReport,
+    spec: &SweepSpec,
+    case_path: &Path,
+) -> Result<(), SweepError> {
+    let out = report.out_dir.clone();
+    let io_err = |what: &Path, e: &dyn fmt::Display| {
+        SweepError::Output(format!("writing {}: {e}", what.display()))
+    };
+    let csv = out.join("sweep.csv");
+    write_atomic_string(&csv, &csv_text(report)).map_err(|e| io_err(&csv, &e))?;
+    let mut md = format!("# Sweep of `{}`\n\n", report.case_name);
+    let _ = writeln!(md, "Case file: `{}`.", case_path.display());
+    let fixed = spec.fixed();
+    if !fixed.is_empty() {
+        let _ = writeln!(
+            md,
+            "Every run: {}.",
+            fixed
+                .iter()
+                .map(|s| format!("`--set {s}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let _ = writeln!(
+        md,
+        "{} runs, {} failed; {} at a time with {} thread{} each. Oil past: the share of the \
+         oil mass (and the oil particles) past the case's first oil gate at the end time.\n",
+        report.runs.len(),
+        report.failed(),
+        report.jobs,
+        report.threads_per_run,
+        if report.threads_per_run == 1 { "" } else { "s" }
+    );
+    md.push_str(&report.table);
+    let md_path = out.join("sweep.md");
+    write_atomic_string(&md_path, &md).map_err(|e| io_err(&md_path, &e))?;
+
+    let curves: Vec<(&str, &Passing)> = report
+        .runs
+        .iter()
+        .filter_map(|r| {
+            let p = r.outcome.as_ref().ok()?.passing.as_ref()?;
+            Some((r.label.as_str(), p))
+        })
+        .collect();
+    if let Some((_, first)) = curves.first() {
+        let gate = if curves.iter().all(|(_, p)| p.gate == first.gate) {
+            first.gate.clone()
+        } else {
+            "the first gate".to_string()
+        };
+        let series: Vec<Series> = curves
+            .iter()
+            .map(|(label, p)| Series::new(*label, p.curve.clone(), Style::Line))
+            .collect();
+        let png = out.join("passing.png");
+        line_plot(
+            &png,
+            &format!("{}: oil past {gate}", report.case_name),
+            "t (s)",
+            &format!("oil past {gate} (%)"),
+            &series,
+        )
+        .map_err(|e| io_err(&png, &format!("{e:#}")))?;
+        report.plotted = true;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;
