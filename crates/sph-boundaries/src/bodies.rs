@@ -1,4 +1,4 @@
-//! Rigid boundary bodies moved by a prescribed law (paddles now; towed booms plug in here).
+//! Rigid boundary bodies moved by a prescribed law: piston paddles and towed booms.
 //!
 //! Body 0 is the fixed walls ([`sph_physics::FIXED_BODY`]); body b ≥ 1 is `laws[b − 1]`. A
 //! particle of a body with reference position (x₀, z₀) is at (x₀ + X(t), z₀) with velocity

@@ -73,27 +73,19 @@ impl Boom {
 
     /// True if (x, z) is inside the boom's outline.
     pub fn contains(&self, x: f64, z: f64) -> bool {
-        let pts = self.outline();
-        let mut inside = false;
-        for w in pts.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if (a.y > z) != (b.y > z) && x < (b.x - a.x) * (z - a.y) / (b.y - a.y) + a.x {
-                inside = !inside;
-            }
-        }
-        inside
+        inside_polygon(&self.outline(), x, z)
     }
 
     /// How far (x, z) is inside the boom's outline (m): the distance to the nearest face, ≤ 0
-    /// outside (then −distance).
+    /// outside (then −distance). For many points, [`Boom::prepared`] builds the outline once.
     pub fn depth_inside(&self, x: f64, z: f64) -> f64 {
-        let d = WallSet::new(vec![self.wall_line()])
-            .query(Point2::new(x, z))
-            .map_or(f64::INFINITY, |q| q.distance);
-        if self.contains(x, z) {
-            d
-        } else {
-            -d
+        self.prepared().depth_inside(x, z)
+    }
+
+    /// The boom's outline and faces, built once for many [`PreparedBoom::depth_inside`] queries.
+    pub fn prepared(&self) -> PreparedBoom {
+        PreparedBoom {
+            faces: WallSet::new(vec![self.wall_line()]),
         }
     }
 
@@ -105,6 +97,40 @@ impl Boom {
             .filter(|p| self.contains(p.pos.x, p.pos.y))
             .collect()
     }
+}
+
+/// A boom's faces, built once: the queries of [`Boom::depth_inside`] without rebuilding the
+/// outline per point (the oil gauges ask it for every oil particle at every sample).
+#[derive(Clone, Debug)]
+pub struct PreparedBoom {
+    faces: WallSet,
+}
+
+impl PreparedBoom {
+    /// As [`Boom::depth_inside`].
+    pub fn depth_inside(&self, x: f64, z: f64) -> f64 {
+        let d = self
+            .faces
+            .query(Point2::new(x, z))
+            .map_or(f64::INFINITY, |q| q.distance);
+        if inside_polygon(&self.faces.lines()[0].points, x, z) {
+            d
+        } else {
+            -d
+        }
+    }
+}
+
+/// Even–odd test of (x, z) against the closed polygon `pts` (first = last).
+fn inside_polygon(pts: &[Point2<f64>], x: f64, z: f64) -> bool {
+    let mut inside = false;
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if (a.y > z) != (b.y > z) && x < (b.x - a.x) * (z - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+    }
+    inside
 }
 
 #[cfg(test)]

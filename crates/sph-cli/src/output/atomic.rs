@@ -114,16 +114,14 @@ fn sync_dir(dir: &Path) {
     let _ = dir;
 }
 
-/// Writes `path` atomically: `write` fills a temporary file `.{name}.tmp{pid}.{n}.{ext}` in the
-/// same folder (the extension lets the image encoder pick the format), which is then synced and
-/// renamed over `path`; on error the temporary file is removed. For writers that want a path
-/// (image encoders), where [`write_atomic`] hands out a stream.
-pub fn write_atomic_via(
-    path: &Path,
-    ext: &str,
-    write: impl FnOnce(&Path) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    use anyhow::{anyhow, Context};
+/// A fresh temporary path `.{name}.tmp{pid}.{n}.{ext}` beside `path`, for writers that want a
+/// path rather than a stream (image encoders: the extension lets them pick the format). The
+/// file is not created; [`sync_and_rename`] puts it in place.
+///
+/// # Errors
+///
+/// A `path` without a file name.
+pub fn temp_path_beside(path: &Path, ext: &str) -> anyhow::Result<PathBuf> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -131,24 +129,45 @@ pub fn write_atomic_via(
     };
     let name = path
         .file_name()
-        .ok_or_else(|| anyhow!("{} has no file name", path.display()))?
+        .ok_or_else(|| anyhow::anyhow!("{} has no file name", path.display()))?
         .to_string_lossy()
         .into_owned();
-    let tmp = dir.join(format!(
+    Ok(dir.join(format!(
         ".{name}.tmp{}.{}.{ext}",
         std::process::id(),
         COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = write(&tmp)
-        .and_then(|()| {
-            File::open(&tmp)
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("syncing {}", tmp.display()))
-        })
-        .and_then(|()| {
-            fs::rename(&tmp, path)
-                .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
-        });
+    )))
+}
+
+/// Syncs the complete temporary file `tmp` to disk and renames it over `path`.
+///
+/// # Errors
+///
+/// Any I/O error from the sync or the rename, with both paths named.
+pub fn sync_and_rename(tmp: &Path, path: &Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    File::open(tmp)
+        .and_then(|f| f.sync_all())
+        .with_context(|| format!("syncing {}", tmp.display()))?;
+    fs::rename(tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+}
+
+/// Writes `path` atomically: `write` fills a temporary file from [`temp_path_beside`], which is
+/// then synced and renamed over `path`; on error the temporary file is removed. For writers
+/// that want a path (image encoders), where [`write_atomic`] hands out a stream.
+///
+/// # Errors
+///
+/// A `path` without a file name, or any error of `write`, the sync or the rename.
+pub fn write_atomic_via(
+    path: &Path,
+    ext: &str,
+    write: impl FnOnce(&Path) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let tmp = temp_path_beside(path, ext)?;
+    let result = write(&tmp).and_then(|()| sync_and_rename(&tmp, path));
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }

@@ -1,8 +1,7 @@
 //! Drawing one frame into an RGB buffer, and the PNG and GIF writers.
 
-use std::fs::{self, File};
+use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{anyhow, ensure, Context, Result};
 use plotters::prelude::*;
@@ -10,7 +9,7 @@ use rayon::prelude::*;
 
 use super::vtu::Particles;
 use super::{phase_colour, phase_name, BACKGROUND, MOVING, SIZE, WALL};
-use crate::output::atomic::write_atomic_via;
+use crate::output::atomic::{sync_and_rename, temp_path_beside, write_atomic_via};
 use crate::plot::FONT;
 
 /// The text of one frame's header band.
@@ -379,7 +378,6 @@ pub(super) struct GifWriter {
 
 impl GifWriter {
     pub(super) fn new(path: &Path, size: (u32, u32), delay_ms: u32) -> Result<GifWriter> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
         ensure!(
             size.0 <= u32::from(u16::MAX) && size.1 <= u32::from(u16::MAX),
             "{}: {}×{} px is too large for a GIF",
@@ -387,16 +385,7 @@ impl GifWriter {
             size.0,
             size.1
         );
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp = dir.join(format!(
-            ".{name}.tmp{}.{}.gif",
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
+        let tmp = temp_path_beside(path, "gif")?;
         let backend = BitMapBackend::gif(tmp.clone(), size, delay_ms)
             .map_err(|e| anyhow!("{e}"))
             .with_context(|| format!("creating {}", tmp.display()))?;
@@ -424,10 +413,8 @@ impl GifWriter {
         // Dropping the backend drops the encoder, which writes the GIF trailer. Every frame was
         // presented, so the drop writes no extra frame.
         drop(self.backend.take());
-        let result = File::open(&self.tmp)
-            .and_then(|f| f.sync_all())
-            .and_then(|()| fs::rename(&self.tmp, &self.path));
-        result.with_context(|| format!("writing {}", self.path.display()))
+        sync_and_rename(&self.tmp, &self.path)
+            .with_context(|| format!("writing {}", self.path.display()))
     }
 }
 

@@ -210,11 +210,14 @@ pub fn oil_row(
         row.push(beyond.len() as f64);
         if let Some(k) = gate.moves_with.filter(|_| gate.is_boom) {
             let b = built.bodies[k].boom.expect("a boom body");
+            let faces = b.prepared();
             let [dx, dz, _, _] = built.bodies[k].law.at(t);
             // past the first row of the boom's particles, Δx/2 inside its faces
             let inside = oil
                 .iter()
-                .filter(|&&i| b.depth_inside(ps.x[i] - dx, ps.z[i] - dz) > 0.5 * built.params.dx)
+                .filter(|&&i| {
+                    faces.depth_inside(ps.x[i] - dx, ps.z[i] - dz) > 0.5 * built.params.dx
+                })
                 .count();
             row.push(inside as f64);
             let route = &mut routes.routes[g];

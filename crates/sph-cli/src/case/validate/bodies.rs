@@ -1,5 +1,5 @@
-//! The checks of the moving and floating bodies: paddles, damping zones, gauges, booms and
-//! oil gates.
+//! The checks of what the geometry and outputs place in the flow: paddles, damping zones,
+//! gauges, booms (fixed or towed) and oil gates.
 
 use std::collections::HashMap;
 
