@@ -108,6 +108,12 @@ fn restart_after_a_crash_is_bit_for_bit() {
     for crash_at in [7, 10] {
         let out = dir.join(format!("crash-{crash_at}"));
         let t = run_and_crash(&case, &out, crash_at);
+        // the crashed run has no summary: reading it back says how to continue it
+        let err = format!("{:#}", RunReport::read(&out).unwrap_err());
+        assert!(
+            err.contains("did not finish") && err.contains("--restart"),
+            "{err}"
+        );
         let restarted = run(&case, &options(&out, true), &mut |_| {})
             .unwrap_or_else(|e| panic!("restart after the crash at sample {crash_at}: {e:#}"));
         assert_restart_matches(&reference, &restarted);
@@ -120,6 +126,27 @@ fn restart_after_a_crash_is_bit_for_bit() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+
+    // the finished run reads back as the report it returned, bit for bit
+    let back = RunReport::read(&dir.join("straight")).unwrap_or_else(|e| panic!("{e:#}"));
+    let bits = |t: &sph_cli::output::csv::CsvTable| {
+        (
+            t.header().to_vec(),
+            t.rows()
+                .iter()
+                .map(|r| r.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+                .collect::<Vec<_>>(),
+        )
+    };
+    assert_eq!(back.summary.case, reference.summary.case);
+    assert_eq!(back.summary.steps, reference.summary.steps);
+    // (this case has no gauges or bodies, whose tables a run does not write)
+    for (a, b) in [
+        (&back.diagnostics, &reference.diagnostics),
+        (&back.probes, &reference.probes),
+    ] {
+        assert_eq!(bits(a), bits(b));
+    }
 }
 
 #[test]

@@ -30,6 +30,15 @@ enum Command {
         /// Threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Override a case field by its dotted name after the coarsening, as `sph run --set`
+        /// (repeatable), e.g. --set fluid.viscosity.alpha=0.0065.
+        #[arg(long = "set", value_name = "FIELD=VALUE")]
+        sets: Vec<String>,
+        /// Analyse the finished run in this output folder (of `sph run` or an earlier
+        /// validation) instead of running the case again: for one named single-run case (the
+        /// wave cases). The case (with --full and --set) must be the one that was run.
+        #[arg(long, value_name = "DIR")]
+        reuse: Option<std::path::PathBuf>,
         /// List the cases and exit.
         #[arg(long)]
         list: bool,
@@ -60,6 +69,8 @@ fn main() -> ExitCode {
             cases,
             full,
             threads,
+            sets,
+            reuse,
             list,
         } => {
             if list {
@@ -73,7 +84,13 @@ fn main() -> ExitCode {
                 }
                 return ExitCode::SUCCESS;
             }
-            validate::run(&cases, full, threads)
+            validate::run(&validate::Request {
+                names: cases,
+                full,
+                threads,
+                sets,
+                reuse,
+            })
         }
         Command::Bench { dx, threads, end } => bench::run(&dx, &threads, end),
         Command::BoomStudy(args) => study::main(args),

@@ -19,6 +19,7 @@ pub use report::{Check, Metric, Outcome};
 
 use anyhow::{Context, Result};
 use sph_cli::case::{apply_overrides, load_case, Case};
+use sph_cli::sim::{run as run_case, RunOptions, RunReport};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -39,6 +40,8 @@ pub struct ValidationCase {
     /// Run by `cargo xtask validate` without names. A case that does not yet meet its coarse
     /// bound is run only when named, so CI stays meaningful; docs/validation.md says why.
     pub default: bool,
+    /// Its outcome comes from one run, which `--reuse DIR` can read back instead of running.
+    pub reusable: bool,
     /// Runs it; returns the outcome.
     pub run: fn(&Ctx) -> Result<Outcome>,
 }
@@ -51,6 +54,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "still water: pressure vs rho g d, rest, free surface level",
         coarsen: COARSEN,
         default: true,
+        reusable: false,
         run: hydrostatic::run_case,
     },
     ValidationCase {
@@ -59,6 +63,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "Martin & Moyce (1952) surge front, n^2 = 2",
         coarsen: COARSEN,
         default: true,
+        reusable: false,
         run: dam_break::run_case,
     },
     ValidationCase {
@@ -67,6 +72,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "static droplet: Laplace pressure jump sigma/R",
         coarsen: COARSEN,
         default: true,
+        reusable: false,
         run: laplace::run_case,
     },
     ValidationCase {
@@ -75,6 +81,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "Morris (2000) square droplet: circularity and area",
         coarsen: COARSEN,
         default: true,
+        reusable: false,
         run: square_droplet::run_case,
     },
     ValidationCase {
@@ -83,6 +90,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "oil plume rising in still water against Batchelor's law",
         coarsen: 3.0,
         default: true,
+        reusable: false,
         run: oil_plume::run_case,
     },
     ValidationCase {
@@ -91,6 +99,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "Hysing et al. (2009) rising bubble, test case 1",
         coarsen: 2.5,
         default: true,
+        reusable: false,
         run: hysing::run_case,
     },
     ValidationCase {
@@ -99,6 +108,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "linear regular waves: heights at 1, 1.5, 2 L; damping-zone reflection",
         coarsen: 2.5,
         default: true,
+        reusable: true,
         run: waves::run_regular,
     },
     ValidationCase {
@@ -107,6 +117,7 @@ pub const CASES: &[ValidationCase] = &[
         description: "cnoidal waves on a 1:35 beach (the paper's problem 3)",
         coarsen: 2.5,
         default: true,
+        reusable: true,
         run: waves::run_cnoidal,
     },
     ValidationCase {
@@ -116,6 +127,7 @@ pub const CASES: &[ValidationCase] = &[
             "the boom study: oil past x = 12.5 m with no boom and booms at 0, -30, +30 deg",
         coarsen: 2.0,
         default: true,
+        reusable: false,
         run: oil_beach::run_case,
     },
     ValidationCase {
@@ -125,6 +137,7 @@ pub const CASES: &[ValidationCase] = &[
             "a boom towed against an oil slick: the escaped share (--full: U = 0.1-0.6 m/s)",
         coarsen: 2.5,
         default: true,
+        reusable: false,
         run: towing::run_case,
     },
 ];
@@ -143,9 +156,40 @@ pub struct Ctx {
     pub coarsen: f64,
     /// The project root.
     pub root: PathBuf,
+    /// `--reuse DIR`: the output folder of a finished run of this case, read back instead of
+    /// running it (only for [`ValidationCase::reusable`] cases).
+    pub reuse: Option<PathBuf>,
+    /// The `--set` overrides applied to the case file (the snapshot is not compared when any).
+    pub sets: Vec<String>,
 }
 
 impl Ctx {
+    /// Runs `case` into `dir/run`, or with `--reuse` reads back the finished run named there
+    /// (which must be a run of a case of the same name).
+    pub fn run_or_reuse(&self, case: &Case) -> Result<RunReport> {
+        if let Some(dir) = &self.reuse {
+            let report = RunReport::read(dir)?;
+            if report.summary.case != case.name {
+                anyhow::bail!(
+                    "{} holds a run of `{}`, not of `{}`",
+                    dir.display(),
+                    report.summary.case,
+                    case.name
+                );
+            }
+            eprintln!(
+                "  reusing the run in {} (to t = {} s)",
+                dir.display(),
+                report.summary.simulated_time_s
+            );
+            return Ok(report);
+        }
+        let mut opts = RunOptions::new(self.dir.join("run"));
+        opts.threads = self.threads;
+        opts.quiet = true;
+        run_case(case, &opts, &mut |_| {})
+    }
+
     /// Path of a reference data file under cases/reference/.
     pub fn reference(&self, file: &str) -> PathBuf {
         self.root.join("cases").join("reference").join(file)
@@ -171,8 +215,38 @@ pub fn load(name: &str, full: bool, coarsen: f64) -> Result<Case> {
     apply_overrides(&case, &[format!("fluid.dx={dx}")]).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-/// Runs the named cases (all if empty). Returns whether every check passed.
-pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool> {
+/// What `cargo xtask validate` was asked to do.
+#[derive(Clone, Debug, Default)]
+pub struct Request {
+    /// The cases to run (all of the default set if empty).
+    pub names: Vec<String>,
+    /// At the case files' resolution.
+    pub full: bool,
+    /// Threads (default: all cores).
+    pub threads: Option<usize>,
+    /// `FIELD=VALUE` overrides applied to each case after its coarsening, as `sph run --set`.
+    pub sets: Vec<String>,
+    /// The output folder of a finished run to analyse instead of running (one reusable case).
+    pub reuse: Option<PathBuf>,
+}
+
+/// Runs the requested cases. Returns whether every check passed.
+pub fn run(req: &Request) -> Result<bool> {
+    let (names, full, threads) = (&req.names, req.full, req.threads);
+    if let Some(dir) = &req.reuse {
+        let reusable: Vec<&str> = CASES
+            .iter()
+            .filter(|c| c.reusable)
+            .map(|c| c.name)
+            .collect();
+        if names.len() != 1 || !reusable.contains(&names[0].as_str()) {
+            anyhow::bail!(
+                "--reuse {} needs exactly one of the single-run cases named: {}",
+                dir.display(),
+                reusable.join(", ")
+            );
+        }
+    }
     for n in names {
         if !CASES.iter().any(|c| c.name == n) {
             anyhow::bail!(
@@ -197,7 +271,8 @@ pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool>
         }
         let dir = root.join("target").join("validation").join(vc.name);
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let case = load(vc.file, full, vc.coarsen)?;
+        let case = apply_overrides(&load(vc.file, full, vc.coarsen)?, &req.sets)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
         eprintln!(
             "validate {} ({}, dx = {} m)",
             vc.name,
@@ -212,13 +287,19 @@ pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool>
             dir: dir.clone(),
             coarsen: if full { 1.0 } else { vc.coarsen },
             root: root.clone(),
+            reuse: req.reuse.clone(),
+            sets: req.sets.clone(),
         };
         let outcome = (vc.run)(&ctx).with_context(|| format!("validation case {}", vc.name))?;
         let wall = t0.elapsed().as_secs_f64();
         let ok = report::finish(vc.name, &ctx, &outcome, wall)?;
         all_ok &= ok;
         // one run in run/, or several in sub-folders of the case's folder
-        let pvd = dir.join("run").join("particles.pvd");
+        let pvd = ctx
+            .reuse
+            .as_ref()
+            .unwrap_or(&dir.join("run"))
+            .join("particles.pvd");
         let paraview = if pvd.exists() {
             pvd.display().to_string()
         } else {
@@ -237,4 +318,36 @@ pub fn run(names: &[String], full: bool, threads: Option<usize>) -> Result<bool>
         println!("{l}");
     }
     Ok(all_ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reuse_needs_one_single_run_case() {
+        for names in [vec![], vec!["hydrostatic".to_string()]] {
+            let req = Request {
+                names,
+                reuse: Some(PathBuf::from("nowhere")),
+                ..Default::default()
+            };
+            let err = run(&req).unwrap_err().to_string();
+            assert!(
+                err.contains("regular-waves-flume") && err.contains("cnoidal-beach-1in35"),
+                "{err}"
+            );
+        }
+    }
+
+    #[test]
+    fn reuse_of_a_folder_without_a_finished_run_is_refused() {
+        let req = Request {
+            names: vec!["regular-waves-flume".to_string()],
+            reuse: Some(std::env::temp_dir().join("boomsph-no-such-run")),
+            ..Default::default()
+        };
+        let err = format!("{:#}", run(&req).unwrap_err());
+        assert!(err.contains("summary.json"), "{err}");
+    }
 }

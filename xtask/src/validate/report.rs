@@ -108,28 +108,40 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
             eprintln!("  {}", s.lines().next().unwrap_or(""));
         }
     }));
-    let snapshot_ok = std::panic::catch_unwind(move || {
-        let mut settings = insta::Settings::clone_current();
-        settings.set_snapshot_path(snap_dir);
-        settings.set_prepend_module_to_snapshot(false);
-        settings.set_omit_expression(true);
-        settings.bind(|| insta::assert_snapshot!(snap_name, snap_text));
-    })
-    .is_ok();
+    // a case changed by --set is not the case its snapshot holds
+    let compared = ctx.sets.is_empty();
+    let snapshot_ok = !compared
+        || std::panic::catch_unwind(move || {
+            let mut settings = insta::Settings::clone_current();
+            settings.set_snapshot_path(snap_dir);
+            settings.set_prepend_module_to_snapshot(false);
+            settings.set_omit_expression(true);
+            settings.bind(|| insta::assert_snapshot!(snap_name, snap_text));
+        })
+        .is_ok();
     std::panic::set_hook(hook);
 
     let mut r = String::new();
     let _ = writeln!(r, "# Validation: {name} ({res} resolution)\n");
     let _ = writeln!(
         r,
-        "Case `cases/{name}.ron`, dx = {} m{}. Wall time {:.1} s.\n",
+        "Case `cases/{name}.ron`, dx = {} m{}{}. Wall time {:.1} s{}.\n",
         ctx.case.fluid.dx,
         if ctx.full {
             String::new()
         } else {
             format!(" (the case file's spacing × {})", ctx.coarsen)
         },
-        wall
+        if compared {
+            String::new()
+        } else {
+            format!(", with `--set {}`", ctx.sets.join(" --set "))
+        },
+        wall,
+        match &ctx.reuse {
+            Some(d) => format!(" (analysing the finished run in `{}`)", d.display()),
+            None => String::new(),
+        }
     );
     if let Some(s) = &out.summary {
         let _ = writeln!(
@@ -167,7 +179,9 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
     let _ = writeln!(
         r,
         "| snapshot `xtask/snapshots/{name}-{res}.snap` | {} |",
-        if snapshot_ok {
+        if !compared {
+            "not compared (the case was changed by --set)"
+        } else if snapshot_ok {
             "pass"
         } else {
             "**FAIL** (changed)"

@@ -13,7 +13,6 @@ use sph_cli::case::{apply_overrides, Case, Motion};
 use sph_cli::output::csv::CsvTable;
 use sph_cli::plot::{line_plot, Series, Style};
 use sph_cli::sim::build::{gravity_magnitude, paddle_depth};
-use sph_cli::sim::{run, RunOptions, RunReport};
 use std::f64::consts::PI;
 
 /// Statistics of the waves in a window of a gauge record.
@@ -153,13 +152,6 @@ fn column(t: &CsvTable, name: &str) -> Result<Vec<f64>> {
         .ok_or_else(|| anyhow!("no column `{name}` in gauges.csv"))
 }
 
-fn run_waves(ctx: &Ctx, case: &Case) -> Result<RunReport> {
-    let mut opts = RunOptions::new(ctx.dir.join("run"));
-    opts.threads = ctx.threads;
-    opts.quiet = true;
-    run(case, &opts, &mut |_| {})
-}
-
 /// `regular-waves-flume`.
 pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
     let mut case = ctx.case.clone();
@@ -206,7 +198,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
         case.time.end.min(t_windows_end + 0.05)
     };
     case = apply_overrides(&case, &[format!("time.end={end}")]).map_err(|e| anyhow!("{e}"))?;
-    let report = run_waves(ctx, &case)?;
+    let report = ctx.run_or_reuse(&case)?;
     let t = column(&report.gauges, "t")?;
     let mut out = Outcome {
         summary: Some(report.summary.clone()),
@@ -344,7 +336,7 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
         let end = case.time.end.min(toe_end);
         apply_overrides(case, &[format!("time.end={end}")]).map_err(|e| anyhow!("{e}"))?
     };
-    let report = run_waves(ctx, case)?;
+    let report = ctx.run_or_reuse(case)?;
     let t = column(&report.gauges, "t")?;
     let end = report.summary.simulated_time_s;
     let mut out = Outcome {

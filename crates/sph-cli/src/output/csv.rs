@@ -76,6 +76,22 @@ impl CsvTable {
         Some(self.rows.iter().map(|r| r[j]).collect())
     }
 
+    /// Reads a table written by [`CsvTable::write`] (see [`read_csv`]).
+    ///
+    /// # Errors
+    ///
+    /// As for [`read_csv`]; an empty column name is [`io::ErrorKind::InvalidData`].
+    pub fn read(path: &Path) -> io::Result<CsvTable> {
+        let (header, rows) = read_csv(path)?;
+        if header.iter().any(String::is_empty) {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("{}: an empty column name in the header", path.display()),
+            ));
+        }
+        Ok(CsvTable { header, rows })
+    }
+
     /// Writes the table to `path` atomically: the header line, then one line per row.
     ///
     /// # Errors
@@ -182,6 +198,9 @@ mod tests {
             t.push(vec![i as f64, v, -v]);
         }
         t.write(&path).unwrap();
+        let back = CsvTable::read(&path).unwrap();
+        assert_eq!(back.header(), t.header());
+        assert_eq!(back.rows().len(), t.rows().len());
         let (h, rows) = read_csv(&path).unwrap();
         assert_eq!(h, vec!["t", "x", "e"]);
         assert_eq!(rows.len(), awkward.len());

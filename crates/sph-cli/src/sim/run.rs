@@ -82,6 +82,65 @@ pub struct RunReport {
     pub out_dir: PathBuf,
 }
 
+impl RunReport {
+    /// The report of a finished run, read back from its output folder `dir` (`summary.json`
+    /// and the CSV tables; a table the run did not write is empty), so that a long run can be
+    /// analysed again without being run again.
+    ///
+    /// # Errors
+    ///
+    /// No `summary.json` in `dir` (the run did not finish: `sph run --restart` continues it),
+    /// or a file that cannot be read or parsed.
+    pub fn read(dir: &Path) -> Result<RunReport> {
+        let summary_path = dir.join("summary.json");
+        if !summary_path.exists() {
+            bail!(
+                "{} has no summary.json: the run there did not finish (`sph run --restart --out {}` continues it from its checkpoint)",
+                dir.display(),
+                dir.display()
+            );
+        }
+        let text = std::fs::read_to_string(&summary_path)
+            .with_context(|| format!("reading {}", summary_path.display()))?;
+        let summary: Summary = serde_json::from_str(&text)
+            .with_context(|| format!("parsing {}", summary_path.display()))?;
+        let table = |name: &str| -> Result<CsvTable> {
+            let path = dir.join(name);
+            if path.exists() {
+                CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))
+            } else {
+                Ok(CsvTable::default())
+            }
+        };
+        let mut phases = Vec::new();
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .collect();
+        entries.sort();
+        for path in entries {
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+            if let Some(phase) = name
+                .as_deref()
+                .and_then(|n| n.strip_prefix("phase_"))
+                .and_then(|n| n.strip_suffix(".csv"))
+            {
+                phases.push((phase.to_string(), table(&format!("phase_{phase}.csv"))?));
+            }
+        }
+        Ok(RunReport {
+            summary,
+            diagnostics: table("diagnostics.csv")?,
+            probes: table("probes.csv")?,
+            gauges: table("gauges.csv")?,
+            bodies: table("bodies.csv")?,
+            oil: table("oil.csv")?,
+            phases,
+            out_dir: dir.to_path_buf(),
+        })
+    }
+}
+
 /// Runs a validated case. `observer` is called at t = 0 and at every diagnostics sample.
 pub fn run(
     case: &Case,
