@@ -189,11 +189,11 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
         .collect::<Result<_>>()?;
     let t_windows_end = windows.iter().map(|w| w.2).fold(0.0, f64::max);
     // the case file stops at the end of the last window; the --full run goes on until waves
-    // reflected in the damping zone have come back to the 1.5 L gauge (and beyond) and six more
-    // periods have passed, for the reflection coefficient
+    // reflected in the damping zone have come back to the 1.5 L gauge (and two periods more, to
+    // settle) and two more periods have passed, for the reflection coefficient
     let t_reflected = windows[1].3 + 2.0 * period;
     let end = if ctx.full {
-        case.time.end.max(t_reflected + 6.0 * period)
+        case.time.end.max(t_reflected + 2.0 * period + 0.05)
     } else {
         case.time.end.min(t_windows_end + 0.05)
     };
