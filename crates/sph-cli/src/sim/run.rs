@@ -82,6 +82,16 @@ pub struct RunReport {
     pub out_dir: PathBuf,
 }
 
+/// The files of a run's time-series tables, in the order of [`RunReport`]'s fields
+/// (diagnostics, probes, gauges, bodies, oil): written by the run, read by [`RunReport::read`].
+const TABLE_FILES: [&str; 5] = [
+    "diagnostics.csv",
+    "probes.csv",
+    "gauges.csv",
+    "bodies.csv",
+    "oil.csv",
+];
+
 impl RunReport {
     /// The report of a finished run, read back from its output folder `dir` (`summary.json`
     /// and the CSV tables; a table the run did not write is empty), so that a long run can be
@@ -125,16 +135,19 @@ impl RunReport {
                 .and_then(|n| n.strip_prefix("phase_"))
                 .and_then(|n| n.strip_suffix(".csv"))
             {
-                phases.push((phase.to_string(), table(&format!("phase_{phase}.csv"))?));
+                let t =
+                    CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))?;
+                phases.push((phase.to_string(), t));
             }
         }
+        let [diagnostics, probes, gauges, bodies, oil] = TABLE_FILES.map(table);
         Ok(RunReport {
             summary,
-            diagnostics: table("diagnostics.csv")?,
-            probes: table("probes.csv")?,
-            gauges: table("gauges.csv")?,
-            bodies: table("bodies.csv")?,
-            oil: table("oil.csv")?,
+            diagnostics: diagnostics?,
+            probes: probes?,
+            gauges: gauges?,
+            bodies: bodies?,
+            oil: oil?,
             phases,
             out_dir: dir.to_path_buf(),
         })
@@ -463,14 +476,7 @@ fn write_tables(
     phase_ids: &[(String, u8)],
     phase_tables: &[CsvTable],
 ) -> Result<()> {
-    let names = [
-        "diagnostics.csv",
-        "probes.csv",
-        "gauges.csv",
-        "bodies.csv",
-        "oil.csv",
-    ];
-    for (k, (table, name)) in tables.iter().zip(names).enumerate() {
+    for (k, (table, name)) in tables.iter().zip(TABLE_FILES).enumerate() {
         if k < 2 || table.header().len() > 1 {
             table.write(&out.join(name))?;
         }
