@@ -6,7 +6,7 @@
 //! the profile and target folder of the running test executable (`cargo build -p sph-cli
 //! --bin sph [--release]`), unless `SPH_BIN` names a binary to use instead.
 
-use sph_cli::case::{load_case, Case, Probe};
+use sph_case::{load_case, Case, Probe};
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

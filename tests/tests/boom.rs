@@ -3,8 +3,8 @@
 //! buoyancy, and a towed boom moves at its speed.
 
 use boomsph_tests::Scratch;
-use sph_cli::case::{apply_overrides, parse_case_str, Case};
-use sph_cli::sim::{run, RunOptions, RunReport};
+use sph_case::{apply_overrides, parse_case_str, Case};
+use sph_sim::{run, RunOptions, RunReport};
 use std::path::Path;
 
 /// Water 0.2 m deep in a 1 m tank, an oil layer 2 cm thick over x ∈ [0.1, 0.4] m, a boom
@@ -37,7 +37,6 @@ fn tank(sets: &[&str]) -> Case {
 fn go(case: &Case, out: &Path) -> RunReport {
     let mut opts = RunOptions::new(out);
     opts.threads = Some(2);
-    opts.quiet = true;
     run(case, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e:#}"))
 }
 
@@ -45,7 +44,7 @@ fn go(case: &Case, out: &Path) -> RunReport {
 fn a_fixed_boom_holds_its_buoyancy_and_the_gates_count_the_oil() {
     let scratch = Scratch::new("tiny-boom");
     let r = go(&tank(&[]), scratch.path());
-    let col = |t: &sph_cli::output::csv::CsvTable, c: &str| {
+    let col = |t: &sph_sim::output::csv::CsvTable, c: &str| {
         t.column(c)
             .unwrap_or_else(|| panic!("no column {c} in {:?}", t.header()))
     };

@@ -4,8 +4,8 @@
 use boomsph_tests::{
     assert_same_outputs, dry_probe, state_bits, tiny_dam_break, wet_probe, Scratch,
 };
-use sph_cli::case::Case;
-use sph_cli::sim::{run, RunOptions, RunReport};
+use sph_case::Case;
+use sph_sim::{run, RunOptions, RunReport};
 use std::path::Path;
 
 /// Runs `case` on `threads` threads into `out`; returns the report and the particle state
@@ -13,7 +13,6 @@ use std::path::Path;
 fn run_on(case: &Case, threads: usize, out: &Path) -> (RunReport, Vec<(u64, Vec<u64>)>) {
     let mut opts = RunOptions::new(out);
     opts.threads = Some(threads);
-    opts.quiet = true;
     let mut states = Vec::new();
     let report = run(case, &opts, &mut |s| {
         states.push((s.step, state_bits(s.particles)))

@@ -10,8 +10,8 @@ use boomsph_tests::{
     assert_same_outputs, case_path, compare_outputs, describe, dry_probe, sph, sph_command,
     tiny_dam_break, tiny_dam_break_args, wet_probe, Scratch,
 };
-use sph_cli::case::Case;
-use sph_cli::sim::{run, RunOptions, RunReport, Sample};
+use sph_case::Case;
+use sph_sim::{run, RunOptions, RunReport, Sample};
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::path::Path;
 use std::process::Stdio;
@@ -25,14 +25,13 @@ const THREADS: usize = 2;
 fn options(out: &Path, restart: bool) -> RunOptions {
     let mut opts = RunOptions::new(out);
     opts.threads = Some(THREADS);
-    opts.quiet = true;
     opts.restart = restart;
     opts
 }
 
 /// The tiny dam break shortened to 0.01 s (about 200 steps; 21 diagnostics samples, a VTU
 /// frame at every fifth), with a checkpoint after every step (each costs a few fsyncs).
-fn checkpointed_case(probes: &[sph_cli::case::Probe]) -> Case {
+fn checkpointed_case(probes: &[sph_case::Probe]) -> Case {
     let mut case = tiny_dam_break(&[
         "time.end=0.01",
         "output.diagnostics_interval=0.0005",
@@ -129,7 +128,7 @@ fn restart_after_a_crash_is_bit_for_bit() {
 
     // the finished run reads back as the report it returned, bit for bit
     let back = RunReport::read(&dir.join("straight")).unwrap_or_else(|e| panic!("{e:#}"));
-    let bits = |t: &sph_cli::output::csv::CsvTable| {
+    let bits = |t: &sph_sim::output::csv::CsvTable| {
         (
             t.header().to_vec(),
             t.rows()

@@ -3,8 +3,8 @@
 //! `sweep.csv`, and the summary table and the passing plot are written.
 
 use boomsph_tests::Scratch;
-use sph_cli::output::csv::read_csv;
 use sph_cli::sweep::{sweep, SweepError, SweepOptions};
+use sph_sim::output::csv::read_csv;
 
 /// Water 0.1 m deep in a 0.4 m tank with an oil layer over its left half, a gate at
 /// x = 0.1 m: 236 particles at dx = 2 cm, 5 ms (about 15 steps).

@@ -3,8 +3,8 @@
 //! restarted run writes the same gauges and body records bit for bit.
 
 use boomsph_tests::{assert_same_outputs, Scratch};
-use sph_cli::case::{parse_case_str, Case};
-use sph_cli::sim::{run, RunOptions, RunReport};
+use sph_case::{parse_case_str, Case};
+use sph_sim::{run, RunOptions, RunReport};
 use std::path::Path;
 
 /// A flume 0.1 m deep and 1.5 m long, regular waves of T = 0.8 s, H = 0.01 m.
@@ -32,13 +32,12 @@ const FLUME: &str = r#"Case(
 fn flume(extra: &[&str]) -> Case {
     let case = parse_case_str(FLUME, Path::new("tiny-flume.ron")).unwrap_or_else(|e| panic!("{e}"));
     let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
-    sph_cli::case::apply_overrides(&case, &sets).unwrap_or_else(|e| panic!("{e}"))
+    sph_case::apply_overrides(&case, &sets).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn go(case: &Case, out: &Path, restart: bool) -> RunReport {
     let mut opts = RunOptions::new(out);
     opts.threads = Some(2);
-    opts.quiet = true;
     opts.restart = restart;
     run(case, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e:#}"))
 }
@@ -98,7 +97,6 @@ fn a_restarted_wave_run_is_bit_for_bit() {
     let checkpointed = flume(&["time.end=0.1", "output.checkpoint_wall_s=1e-9"]);
     let mut opts = RunOptions::new(&split);
     opts.threads = Some(2);
-    opts.quiet = true;
     let mut seen = 0usize;
     let stop = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run(&checkpointed, &opts, &mut |_| {

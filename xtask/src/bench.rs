@@ -3,9 +3,9 @@
 //! evaluates, fluid and boundary alike; fluid-particle-steps/s counts the fluid only.
 
 use anyhow::Result;
-use sph_cli::case::{apply_overrides, load_case};
-use sph_cli::output::atomic::write_atomic_string;
-use sph_cli::sim::{run as run_case, RunOptions};
+use sph_case::{apply_overrides, load_case};
+use sph_sim::output::atomic::write_atomic_string;
+use sph_sim::{run as run_case, RunOptions};
 use std::fmt::Write;
 
 pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
@@ -32,7 +32,6 @@ pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
                 .join(format!("dx{dx}-t{th}"));
             let mut opts = RunOptions::new(&out);
             opts.threads = Some(th);
-            opts.quiet = true;
             opts.write_vtu = false;
             let r = run_case(&case, &opts, &mut |_| {})?;
             let s = &r.summary;
@@ -78,7 +77,6 @@ pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
             .join(format!("hysing-t{th}"));
         let mut opts = RunOptions::new(&out);
         opts.threads = Some(th);
-        opts.quiet = true;
         opts.write_vtu = false;
         let r = run_case(&hy, &opts, &mut |_| {})?;
         let s = &r.summary;

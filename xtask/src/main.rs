@@ -1,9 +1,7 @@
-//! Project tasks: `cargo xtask boom-study` runs the paper's boom study (the README's main
-//! job); `cargo xtask validate [CASE…] [--full]` runs the validation cases against their
+//! Project tasks: `cargo xtask validate [CASE…] [--full]` runs the validation cases against their
 //! references; `cargo xtask bench` measures throughput (docs/performance.md).
 
 mod bench;
-mod study;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -43,11 +41,6 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
-    /// The boom study: oil on a beach in waves with no boom and a fixed boom at skirt angles
-    /// 0°, −30° and +30°, in parallel; prints the share of the oil past x = 12.5 m at t = 10 s
-    /// beside the paper's, writes out/boom-study/ (study.md, study.csv, passing.png, and per
-    /// case: oil.csv, oil.png, oil_profile.png, render/animation.gif, particles.pvd).
-    BoomStudy(study::Args),
     /// Throughput benchmark on cases/bench-dambreak.ron.
     Bench {
         /// Particle spacings (m).
@@ -93,7 +86,6 @@ fn main() -> ExitCode {
             })
         }
         Command::Bench { dx, threads, end } => bench::run(&dx, &threads, end),
-        Command::BoomStudy(args) => study::main(args),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

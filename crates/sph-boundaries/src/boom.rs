@@ -12,6 +12,7 @@
 //! fluid is outside: `layers` rows inside every face, so a boom at least `layers`·Δx thick is
 //! solid to the kernel and no fluid particle sees through it.
 
+use crate::geometry::point_in_polygon_points;
 use crate::walls::{WallLine, WallSet};
 use nalgebra::Point2;
 
@@ -73,7 +74,7 @@ impl Boom {
 
     /// True if (x, z) is inside the boom's outline.
     pub fn contains(&self, x: f64, z: f64) -> bool {
-        inside_polygon(&self.outline(), x, z)
+        point_in_polygon_points(&self.outline(), x, z)
     }
 
     /// How far (x, z) is inside the boom's outline (m): the distance to the nearest face, ≤ 0
@@ -113,24 +114,12 @@ impl PreparedBoom {
             .faces
             .query(Point2::new(x, z))
             .map_or(f64::INFINITY, |q| q.distance);
-        if inside_polygon(&self.faces.lines()[0].points, x, z) {
+        if point_in_polygon_points(&self.faces.lines()[0].points, x, z) {
             d
         } else {
             -d
         }
     }
-}
-
-/// Even–odd test of (x, z) against the closed polygon `pts` (first = last).
-fn inside_polygon(pts: &[Point2<f64>], x: f64, z: f64) -> bool {
-    let mut inside = false;
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        if (a.y > z) != (b.y > z) && x < (b.x - a.x) * (z - a.y) / (b.y - a.y) + a.x {
-            inside = !inside;
-        }
-    }
-    inside
 }
 
 #[cfg(test)]

@@ -1,17 +1,19 @@
 //! Boundaries: wall particles generated from geometry (tanks, straight walls, polylines, so
 //! slopes and beaches come for free) for the dynamic boundary condition of Dalrymple & Knio
 //! (2001) and Crespo, Gómez-Gesteira & Dalrymple (2007), and the prescribed motion of rigid
-//! boundary bodies: piston wave makers ([`wavemaker`]), oil booms ([`boom`]) and towed bodies
+//! boundary bodies, and the plane geometry of fluid blocks ([`geometry`]): piston wave makers ([`wavemaker`]), oil booms ([`boom`]) and towed bodies
 //! ([`bodies`]).
 
 #![warn(missing_docs)]
 
 pub mod bodies;
 pub mod boom;
+pub mod geometry;
 pub mod walls;
 pub mod wavemaker;
 
 pub use bodies::{BodyLaw, RigidBodies};
 pub use boom::Boom;
+pub use geometry::{fill_lattice, point_in_polygon, Shape};
 pub use walls::{tank, WallDistance, WallLine, WallParticle, WallSet};
 pub use wavemaker::{Hermite, PaddleLaw};

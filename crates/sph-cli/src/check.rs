@@ -1,9 +1,9 @@
 //! `sph check`: what a case will run, without running it.
 
-use crate::case::Case;
-use crate::sim::build;
+use sph_case::Case;
 use sph_kernels::with_kernel;
 use sph_physics::Solver;
+use sph_sim::build;
 use std::fmt::Write;
 
 /// The figures `sph check` prints.
@@ -26,7 +26,7 @@ pub struct CheckReport {
     /// Estimated memory (bytes).
     pub memory_bytes: f64,
     /// Each paddle's name, particle count and derived wave parameters.
-    pub paddles: Vec<(String, usize, crate::sim::waves::WaveInfo)>,
+    pub paddles: Vec<(String, usize, sph_case::WaveInfo)>,
     /// Each boom's name, particle count and lowest skirt point (m).
     pub booms: Vec<(String, usize, f64)>,
 }

@@ -1,15 +1,16 @@
-//! The `sph` command's library: case files ([`case`]), the simulation driver ([`sim`]), the
-//! output writers ([`output`]), PNG line plots ([`plot`]) and PNG/GIF
-//! pictures of a run's particles ([`render`]). `xtask` uses it to run the validation cases in-process.
-//! [`sweep`] runs one case over a list or range of values of any field (`sph sweep`).
+//! The `sph` command's library: the commands above the embeddable driver
+//! ([`sph_sim`]) and the case format ([`sph_case`]): `sph check` ([`check`]), the boom study
+//! ([`study`], `sph study`), sweeps over case fields ([`sweep`]), PNG line plots ([`plot`]),
+//! PNG/GIF pictures of a run's particles ([`render`]), the progress bar ([`progress`]) and a
+//! queue of runs at once ([`jobs`]).
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
-pub mod case;
 pub mod check;
 pub mod jobs;
-pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod render;
-pub mod sim;
+pub mod study;
 pub mod sweep;

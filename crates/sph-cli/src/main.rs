@@ -1,11 +1,14 @@
-//! `sph`: run and check boomsph case files.
+//! `sph`: run, check, study, sweep and render boomsph case files.
 
 use clap::{Parser, Subcommand};
-use sph_cli::case::load_case;
+use sph_case::{load_case, Case};
 use sph_cli::check::check;
+use sph_cli::plot::oil_plots;
+use sph_cli::progress::Bar;
 use sph_cli::render::{render, RenderOptions};
-use sph_cli::sim::{run, RunOptions};
+use sph_cli::study;
 use sph_cli::sweep::{sweep, SweepError, SweepOptions};
+use sph_sim::{run_with_progress, RunOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -23,6 +26,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The boom study: oil on a beach in waves with no boom and a fixed boom at skirt angles
+    /// 0°, −30° and +30° (the paper's problems 4 and 5), in parallel; prints the share of the
+    /// oil past x = 12.5 m at t = 10 s beside the paper's and writes out/boom-study/dx<dx>/
+    /// (study.md, study.csv, passing.png, and per case: oil.csv, oil.png, oil_profile.png,
+    /// render/animation.gif, particles.pvd).
+    Study(study::Args),
     /// Run a case.
     Run {
         /// The case file (RON).
@@ -130,17 +139,24 @@ fn main() -> ExitCode {
             };
             render_command(&outdir, &opts)
         }
-        Command::Check { case, sets } => {
-            let c = match load_case(&case, &sets) {
-                Ok(c) => c,
-                Err(e) => {
-                    eprintln!("{e}");
-                    return ExitCode::from(2);
-                }
-            };
-            print!("{}", check(&c).render(&c));
-            ExitCode::SUCCESS
-        }
+        Command::Check { case, sets } => match load_case(&case, &sets) {
+            Ok(c) => {
+                print!("{}", check(&c).render(&c));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::from(2)
+            }
+        },
+        Command::Study(args) => match study::main(args) {
+            Ok(true) => ExitCode::SUCCESS,
+            Ok(false) => ExitCode::FAILURE,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                ExitCode::FAILURE
+            }
+        },
         Command::Run {
             case,
             out,
@@ -161,44 +177,49 @@ fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&c.name));
             let mut opts = RunOptions::new(&out);
             opts.threads = threads;
-            opts.quiet = quiet;
             opts.restart = restart;
             opts.write_vtu = !no_vtu;
-            match run(&c, &opts, &mut |_| {}) {
-                Ok(r) => {
-                    let s = &r.summary;
-                    println!(
-                        "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s on {} threads, {:.3e} particle-steps/s",
-                        s.case,
-                        s.particles,
-                        s.fluid_particles,
-                        s.steps,
-                        s.simulated_time_s,
-                        s.wall_time_s,
-                        s.threads,
-                        s.particle_steps_per_s
-                    );
-                    println!(
-                        "output in {} (particles.pvd for ParaView, diagnostics.csv, probes.csv, summary.json)",
-                        out.display()
-                    );
-                    if !render {
-                        ExitCode::SUCCESS
-                    } else if no_vtu {
-                        println!(
-                            "--render ignored: with --no-vtu there are no particle files to draw"
-                        );
-                        ExitCode::SUCCESS
-                    } else {
-                        render_command(&out, &RenderOptions::default())
-                    }
-                }
-                Err(e) => {
-                    eprintln!("error: {e:#}");
-                    ExitCode::FAILURE
-                }
-            }
+            run_command(&c, &opts, quiet, render)
         }
+    }
+}
+
+/// `sph run`: exit status 0 on success, 1 when the run (or its pictures) failed.
+fn run_command(c: &Case, opts: &RunOptions, quiet: bool, render: bool) -> ExitCode {
+    let mut bar = Bar::new(c.time.end, quiet);
+    let report =
+        run_with_progress(c, opts, &mut |_| {}, &mut bar).and_then(|r| oil_plots(&r).map(|()| r));
+    let r = match report {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let s = &r.summary;
+    println!(
+        "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s on {} threads, {:.3e} particle-steps/s",
+        s.case,
+        s.particles,
+        s.fluid_particles,
+        s.steps,
+        s.simulated_time_s,
+        s.wall_time_s,
+        s.threads,
+        s.particle_steps_per_s
+    );
+    let out = &opts.out_dir;
+    println!(
+        "output in {} (particles.pvd for ParaView, diagnostics.csv, probes.csv, summary.json)",
+        out.display()
+    );
+    if !render {
+        ExitCode::SUCCESS
+    } else if !opts.write_vtu {
+        println!("--render ignored: with --no-vtu there are no particle files to draw");
+        ExitCode::SUCCESS
+    } else {
+        render_command(out, &RenderOptions::default())
     }
 }
 

@@ -9,10 +9,68 @@ use std::fs;
 use std::path::Path;
 use std::sync::OnceLock;
 
-use crate::output::atomic::write_atomic_via;
 use anyhow::{anyhow, bail, Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use sph_sim::output::atomic::write_atomic_via;
+use sph_sim::output::CsvTable;
+use sph_sim::RunReport;
+
+/// The oil plots of a finished run with oil, beside its tables: `oil_profile.png` (the final
+/// oil thickness along x, from `oil_profile.csv`) and `oil.png` (the passing share of every
+/// gate against time, from `oil.csv`, with the under/over split of a boom). Nothing for a
+/// case without oil.
+pub fn oil_plots(report: &RunReport) -> Result<()> {
+    let out = &report.out_dir;
+    let profile_path = out.join("oil_profile.csv");
+    if !profile_path.is_file() {
+        return Ok(());
+    }
+    let profile = CsvTable::read(&profile_path)
+        .with_context(|| format!("reading {}", profile_path.display()))?;
+    let (x, thick) = (
+        profile.column("x").unwrap_or_default(),
+        profile.column("thickness").unwrap_or_default(),
+    );
+    let oil = &report.oil;
+    let t_end = oil.rows().last().map_or(f64::NAN, |r| r[0]);
+    line_plot(
+        &out.join("oil_profile.png"),
+        &format!("Oil thickness along x at t = {t_end:.2} s"),
+        "x (m)",
+        "oil thickness (m)",
+        &[Series::new(
+            "",
+            x.into_iter().zip(thick).collect(),
+            Style::Line,
+        )],
+    )?;
+    let t = oil.column("t").unwrap_or_default();
+    let series: Vec<Series> = oil
+        .header()
+        .iter()
+        .filter(|h| h.ends_with("_percent"))
+        .filter_map(|h| {
+            let v = oil.column(h)?;
+            let label = h.trim_end_matches("_percent").replace('_', " ");
+            Some(Series::new(
+                label,
+                t.iter().copied().zip(v).collect(),
+                Style::Line,
+            ))
+        })
+        .collect();
+    if !series.is_empty() {
+        line_plot(
+            &out.join("oil.png"),
+            "Oil past the gates (share of the oil mass)",
+            "t (s)",
+            "oil past the gate (%)",
+            &series,
+        )?;
+    }
+    Ok(())
+}
 
 /// Width of every plot, in pixels.
 pub const WIDTH: u32 = 900;

@@ -7,10 +7,10 @@
 use super::phases::interp;
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::{Context, Result};
-use sph_cli::output::csv::{read_csv, CsvTable};
 use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
+use sph_sim::output::csv::{read_csv, CsvTable};
+use sph_sim::{run, RunOptions, Sample};
 
 /// Column width a (m): 2.25 in.
 const A: f64 = 0.05715;
@@ -66,7 +66,6 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let tscale = (2.0 * g / A).sqrt();
     let mut opts = RunOptions::new(ctx.dir.join("run"));
     opts.threads = ctx.threads;
-    opts.quiet = true;
     let mut sim: Vec<(f64, f64)> = Vec::new();
     let report = run(case, &opts, &mut |s: &Sample| {
         let x = surge_front(s.particles, dx, support);

@@ -6,8 +6,8 @@
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::Result;
 use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
+use sph_sim::{run, RunOptions, Sample};
 use std::collections::BTreeMap;
 
 const DEPTH: f64 = 1.0;
@@ -37,20 +37,19 @@ fn outside(ps: &Particles) -> usize {
 
 /// What one hydrostatic run measured.
 struct Measured {
-    report: sph_cli::sim::RunReport,
+    report: sph_sim::RunReport,
     surface: Vec<(f64, f64)>,
     max_outside: usize,
 }
 
 fn measure(
-    case: &sph_cli::case::Case,
+    case: &sph_case::Case,
     dir: &std::path::Path,
     threads: Option<usize>,
 ) -> Result<Measured> {
     let dx = case.fluid.dx;
     let mut opts = RunOptions::new(dir);
     opts.threads = threads;
-    opts.quiet = true;
     let mut surface: Vec<(f64, f64)> = Vec::new();
     let mut max_outside = 0usize;
     let report = run(case, &opts, &mut |s: &Sample| {
@@ -66,7 +65,7 @@ fn measure(
 
 /// Mean pressure error (%) at the three probes over the last quarter, and max speed at the end
 /// over √(gd) (%).
-fn errors(case: &sph_cli::case::Case, m: &Measured) -> ([f64; 3], f64) {
+fn errors(case: &sph_case::Case, m: &Measured) -> ([f64; 3], f64) {
     let rho0 = case.fluid.phases[0].rho0;
     let g = -case.gravity.1;
     let probes = &m.report.probes;
@@ -191,9 +190,9 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     // The same case at the paper's h = 0.92·√2·dx, reported beside (not asserted): at that
     // h/dx the square lattice rearranges towards a hexagonal packing under compression and the
     // kernel's lattice gradient sum is 0.974, which is why the case file uses h = 2dx.
-    let paper_h = sph_cli::case::DEFAULT_H_FACTOR;
+    let paper_h = sph_case::DEFAULT_H_FACTOR;
     if (case.fluid.h_factor - paper_h).abs() > 1e-9 {
-        let pc = sph_cli::case::apply_overrides(case, &[format!("fluid.h_factor={paper_h}")])
+        let pc = sph_case::apply_overrides(case, &[format!("fluid.h_factor={paper_h}")])
             .map_err(|e| anyhow::anyhow!("{e}"))?;
         let pm = measure(&pc, &ctx.dir.join("run-paper-h"), ctx.threads)?;
         let (pe, pv) = errors(&pc, &pm);

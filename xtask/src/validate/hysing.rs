@@ -5,8 +5,8 @@
 use super::phases::{interp, run_with_phase_stats};
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::{Context, Result};
-use sph_cli::output::csv::read_csv;
 use sph_cli::plot::{line_plot, Series, Style};
+use sph_sim::output::csv::read_csv;
 
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;

@@ -6,10 +6,10 @@
 
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::Result;
-use sph_cli::case::{apply_overrides, Case};
+use sph_case::{apply_overrides, Case};
 use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::{run, RunOptions, Sample};
 use sph_physics::{Kind, Particles};
+use sph_sim::{run, RunOptions, Sample};
 
 const R: f64 = 0.25;
 const CX: f64 = 0.5;
@@ -47,10 +47,9 @@ fn measure(
     case: &Case,
     ctx: &Ctx,
     sub: &str,
-) -> Result<(Series2, sph_cli::output::summary::Summary)> {
+) -> Result<(Series2, sph_sim::output::summary::Summary)> {
     let mut opts = RunOptions::new(ctx.dir.join(sub));
     opts.threads = ctx.threads;
-    opts.quiet = true;
     let mut s = Series2 {
         t: Vec::new(),
         dp: Vec::new(),

@@ -18,8 +18,8 @@ mod waves;
 pub use report::{Check, Metric, Outcome};
 
 use anyhow::{Context, Result};
-use sph_cli::case::{apply_overrides, load_case, Case};
-use sph_cli::sim::{run as run_case, RunOptions, RunReport};
+use sph_case::{apply_overrides, load_case, Case};
+use sph_sim::{run as run_case, RunOptions, RunReport};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -186,7 +186,6 @@ impl Ctx {
         }
         let mut opts = RunOptions::new(self.dir.join("run"));
         opts.threads = self.threads;
-        opts.quiet = true;
         run_case(case, &opts, &mut |_| {})
     }
 

@@ -1,4 +1,4 @@
-//! `oil-beach` (the paper's problems 4 and 5): the boom study of [`crate::study`] — oil
+//! `oil-beach` (the paper's problems 4 and 5): the boom study of `sph study` (`sph_cli::study`) — oil
 //! released under water and carried by waves to a 1:2 beach, with no boom and with a fixed
 //! boom at skirt angles 0°, −30° and +30° — run at the validation resolution. Metrics: the
 //! share of the oil past x = 12.5 m at t = 10 s (percent of the oil mass and particle count),
@@ -7,8 +7,8 @@
 //! inside a boom (tunnelling), and each boom passes less oil than no boom.
 
 use super::{Check, Ctx, Metric, Outcome};
-use crate::study::{run_study, write_outputs, StudyOptions, CASES, T_BEFORE_WAVES, T_PAPER};
 use anyhow::Result;
+use sph_cli::study::{run_study, write_outputs, StudyOptions, CASES, T_BEFORE_WAVES, T_PAPER};
 
 /// Short metric prefixes of the four cases.
 const SHORT: [&str; 4] = ["no_boom", "boom_0", "boom_minus30", "boom_plus30"];
@@ -25,11 +25,12 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         cases: (0..CASES.len()).collect(),
         jobs: threads.min(CASES.len()),
         threads,
+        cases_dir: Some(ctx.root.join("cases")),
         out: runs.clone(),
         vtu: true,
         render: false,
     };
-    let rows = run_study(&ctx.root, &opts);
+    let rows = run_study(&opts);
     write_outputs(&ctx.dir, &rows, dx)?;
     let mut out = Outcome::default();
     let mut no_boom = None;

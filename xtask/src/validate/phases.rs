@@ -1,9 +1,9 @@
 //! Shared helpers of the two-phase validation cases.
 
 use anyhow::{anyhow, Result};
-use sph_cli::case::Case;
-use sph_cli::sim::phase_diagnostics::PhaseStats;
-use sph_cli::sim::{run, RunOptions, RunReport};
+use sph_case::Case;
+use sph_sim::phase_diagnostics::PhaseStats;
+use sph_sim::{run, RunOptions, RunReport};
 use std::path::Path;
 
 /// Runs `case` into `dir` and returns the statistics of phase `phase` at every sample, as the
@@ -22,7 +22,6 @@ pub fn run_with_phase_stats(
     }
     let mut opts = RunOptions::new(dir);
     opts.threads = threads;
-    opts.quiet = true;
     let report = run(&case, &opts, &mut |_| {})?;
     let table = report
         .phases

@@ -2,8 +2,8 @@
 
 use super::Ctx;
 use anyhow::Result;
-use sph_cli::output::atomic::write_atomic_string;
-use sph_cli::output::summary::Summary;
+use sph_sim::output::atomic::write_atomic_string;
+use sph_sim::output::summary::Summary;
 use std::fmt::Write;
 
 /// A measured figure.

@@ -8,9 +8,9 @@
 
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::{anyhow, Result};
-use sph_cli::case::{apply_overrides, BoomMotion};
+use sph_case::{apply_overrides, BoomMotion};
 use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::{run, RunOptions};
+use sph_sim::{run, RunOptions};
 
 /// The speeds of the `--full` sweep (m/s).
 const SPEEDS: [f64; 6] = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
@@ -70,9 +70,8 @@ fn tow(ctx: &Ctx, speed: f64, end: f64, threads: usize) -> Result<Tow> {
     let dir = ctx.dir.join(format!("U{speed}"));
     let mut opts = RunOptions::new(&dir);
     opts.threads = Some(threads);
-    opts.quiet = true;
     let r = run(&case, &opts, &mut |_| {})?;
-    let col = |t: &sph_cli::output::csv::CsvTable, c: &str| {
+    let col = |t: &sph_sim::output::csv::CsvTable, c: &str| {
         t.column(c)
             .ok_or_else(|| anyhow!("{}: no column {c}", dir.display()))
     };

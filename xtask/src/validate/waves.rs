@@ -9,10 +9,9 @@
 use super::{Check, Ctx, Metric, Outcome};
 use anyhow::{anyhow, Result};
 use sph_boundaries::wavemaker::{CnoidalWave, LinearWave};
-use sph_cli::case::{apply_overrides, Case, Motion};
-use sph_cli::output::csv::CsvTable;
+use sph_case::{apply_overrides, Case, Motion};
 use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::build::{gravity_magnitude, paddle_depth};
+use sph_sim::output::csv::CsvTable;
 use std::f64::consts::PI;
 
 /// Statistics of the waves in a window of a gauge record.
@@ -130,7 +129,7 @@ pub fn goda_suzuki(
     (ar / ai, 2.0 * ai, 2.0 * ar)
 }
 
-fn first_paddle(case: &Case) -> Result<sph_cli::case::Paddle> {
+fn first_paddle(case: &Case) -> Result<sph_case::Paddle> {
     case.geometry
         .paddles
         .first()
@@ -166,8 +165,8 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
         return Err(anyhow!("the flume's paddle must be Regular"));
     };
     let h_target = height.ok_or_else(|| anyhow!("the flume's paddle must give a height"))?;
-    let g = gravity_magnitude(&case);
-    let depth = paddle_depth(&case, &paddle);
+    let g = case.gravity_magnitude();
+    let depth = case.paddle_depth(&paddle);
     let w = LinearWave::new(period, depth, g);
     let xp = paddle.x;
     let xs = case
@@ -321,8 +320,8 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
     else {
         return Err(anyhow!("the beach's paddle must be Cnoidal"));
     };
-    let g = gravity_magnitude(case);
-    let depth = paddle_depth(case, &paddle);
+    let g = case.gravity_magnitude();
+    let depth = case.paddle_depth(&paddle);
     let cw =
         CnoidalWave::new(height, period, depth, g).ok_or_else(|| anyhow!("no cnoidal wave"))?;
     let xp = paddle.x;
@@ -517,7 +516,7 @@ pub fn run_cnoidal(ctx: &Ctx) -> Result<Outcome> {
 /// The bed polyline of the case's first wall (x, z), sorted by x.
 fn slope(case: &Case) -> (Vec<f64>, Vec<f64>) {
     let mut pts: Vec<(f64, f64)> = match case.geometry.walls.first() {
-        Some(sph_cli::case::Wall::Polyline { points, .. }) => points.clone(),
+        Some(sph_case::Wall::Polyline { points, .. }) => points.clone(),
         _ => vec![(0.0, 0.0), (1.0, 0.0)],
     };
     // the bed: drop the vertical end walls' tops

@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use super::vtu::Particles;
 use super::{phase_colour, phase_name, BACKGROUND, MOVING, SIZE, WALL};
-use crate::output::atomic::{sync_and_rename, temp_path_beside, write_atomic_via};
 use crate::plot::FONT;
+use sph_sim::output::atomic::{sync_and_rename, temp_path_beside, write_atomic_via};
 
 /// The text of one frame's header band.
 pub(super) struct Header<'a> {

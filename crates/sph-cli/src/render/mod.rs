@@ -24,8 +24,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, ensure, Context, Result};
 use rayon::prelude::*;
 
-use crate::output::read_csv;
 use crate::plot::register_fonts;
+use sph_sim::output::CsvTable;
+use sph_sim::GateSeries;
 
 /// Colour of water (phase 0).
 const WATER: [u8; 3] = [40, 110, 200];
@@ -242,17 +243,13 @@ impl OilShare {
         if !path.is_file() {
             return Ok(None);
         }
-        let (header, rows) =
-            read_csv(path).with_context(|| format!("reading {}", path.display()))?;
-        let Some(jt) = header.iter().position(|h| h == "t") else {
+        let table = CsvTable::read(path).with_context(|| format!("reading {}", path.display()))?;
+        if table.column("t").is_none() {
             bail!("{}: no `t` column", path.display());
-        };
-        let Some((jp, gate)) = crate::sim::gauges::first_gate(&header) else {
-            return Ok(None);
-        };
-        Ok(Some(OilShare {
-            gate,
-            rows: rows.iter().map(|r| (r[jt], r[jp])).collect(),
+        }
+        Ok(GateSeries::first(&table).map(|g| OilShare {
+            rows: g.t.iter().copied().zip(g.passed_percent).collect(),
+            gate: g.name,
         }))
     }
 

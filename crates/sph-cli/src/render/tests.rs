@@ -1,6 +1,6 @@
 use super::*;
-use crate::output::atomic::test_dir::TestDir;
-use crate::output::vtu::{write_vtu, Frame, Pvd};
+use sph_sim::output::atomic::test_dir::TestDir;
+use sph_sim::output::vtu::{write_vtu, Frame, Pvd};
 
 /// Particle spacing of the synthetic run.
 const DX: f64 = 0.01;

@@ -18,11 +18,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use crate::case::{load_case, Case};
-use crate::output::atomic::write_atomic_string;
-use crate::output::csv::CsvTable;
-use crate::plot::{line_plot, Series, Style};
-use crate::sim::{run, RunOptions};
+use crate::plot::{line_plot, oil_plots, Series, Style};
+use sph_case::{load_case, Case};
+use sph_sim::output::atomic::write_atomic_string;
+use sph_sim::output::csv::CsvTable;
+use sph_sim::{run, GateSeries, RunOptions};
 
 mod spec;
 
@@ -81,18 +81,13 @@ impl Passing {
     /// The first gate's passing share and count in an `oil` table; `None` without a gate or
     /// a row.
     pub fn from_oil(oil: &CsvTable) -> Option<Passing> {
-        let (j, gate) = crate::sim::gauges::first_gate(oil.header())?;
-        let jc = oil
-            .header()
-            .iter()
-            .position(|h| *h == format!("{gate}_passed_count"));
-        let jt = oil.header().iter().position(|h| h == "t").unwrap_or(0);
-        let last = oil.rows().last()?;
+        let g = GateSeries::first(oil)?;
+        let percent = *g.passed_percent.last()?;
         Some(Passing {
-            percent: last[j],
-            count: jc.map(|c| last[c]),
-            curve: oil.rows().iter().map(|r| (r[jt], r[j])).collect(),
-            gate,
+            percent,
+            count: g.passed_count.last().copied(),
+            curve: g.t.iter().copied().zip(g.passed_percent).collect(),
+            gate: g.name,
         })
     }
 }
@@ -331,10 +326,13 @@ fn run_one(case: &Case, p: &SweepPoint, out: &Path, threads: usize, write_vtu: b
     let dir = out.join(&p.label);
     let mut ro = RunOptions::new(&dir);
     ro.threads = Some(threads);
-    ro.quiet = true;
     ro.write_vtu = write_vtu;
     let t0 = Instant::now();
-    let result = catch_unwind(AssertUnwindSafe(|| run(case, &ro, &mut |_| {})));
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let r = run(case, &ro, &mut |_| {})?;
+        oil_plots(&r)?;
+        Ok::<_, anyhow::Error>(r)
+    }));
     let wall_time_s = t0.elapsed().as_secs_f64();
     let outcome = match result {
         Ok(Ok(r)) => Ok(RunStats {

@@ -33,7 +33,8 @@
 
 use super::build::Built;
 use super::probes::ProbeIndex;
-use crate::case::Case;
+use crate::output::csv::CsvTable;
+use sph_case::Case;
 use sph_kernels::Kernel;
 use sph_physics::{Kind, Particles};
 
@@ -170,6 +171,59 @@ pub fn first_gate(header: &[String]) -> Option<(usize, String)> {
         .iter()
         .enumerate()
         .find_map(|(j, h)| Some((j, h.strip_suffix("_passed_percent")?.to_string())))
+}
+
+/// One oil gate's time series, read from the columns of `oil.csv` that [`oil_header`] names:
+/// the typed form in which the sweep, the boom study and the renderer read a run's oil.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GateSeries {
+    /// The gate's name (a boom's gate is the boom's name).
+    pub name: String,
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// Share of the oil mass beyond the gate (%), NaN without oil.
+    pub passed_percent: Vec<f64>,
+    /// Oil particles beyond the gate.
+    pub passed_count: Vec<f64>,
+    /// For a boom: oil particles more than Δx/2 inside its body (tunnelling).
+    pub inside_count: Option<Vec<f64>>,
+    /// For a boom: the share that went under the skirt (%).
+    pub under_percent: Option<Vec<f64>>,
+    /// For a boom: the share that went over the freeboard (%).
+    pub over_percent: Option<Vec<f64>>,
+}
+
+impl GateSeries {
+    /// Every gate of an `oil.csv` table, in column order.
+    pub fn all(oil: &CsvTable) -> Vec<GateSeries> {
+        let t = oil.column("t").unwrap_or_default();
+        oil.header()
+            .iter()
+            .filter_map(|h| h.strip_suffix("_passed_percent"))
+            .map(|name| {
+                let col = |q: &str| oil.column(&format!("{name}_{q}"));
+                GateSeries {
+                    name: name.to_string(),
+                    t: t.clone(),
+                    passed_percent: col("passed_percent").unwrap_or_default(),
+                    passed_count: col("passed_count").unwrap_or_default(),
+                    inside_count: col("inside_count"),
+                    under_percent: col("under_percent"),
+                    over_percent: col("over_percent"),
+                }
+            })
+            .collect()
+    }
+
+    /// The first gate of an `oil.csv` table (the one a study or a sweep reports).
+    pub fn first(oil: &CsvTable) -> Option<GateSeries> {
+        GateSeries::all(oil).into_iter().next()
+    }
+
+    /// Whether the gate is a boom's (it has the tunnelling count and the route split).
+    pub fn is_boom(&self) -> bool {
+        self.inside_count.is_some()
+    }
 }
 
 /// One row of `oil.csv`; updates `routes` (the first sample marks the oil already beyond a
@@ -383,8 +437,8 @@ pub fn body_row(ps: &Particles, built: &Built, t: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::parse_case_str;
-    use crate::sim::build::build;
+    use crate::build::build;
+    use sph_case::parse_case_str;
     use std::path::Path;
 
     /// Water 0.2 m deep in a 1 m tank, an oil layer over x ∈ [0.1, 0.3] m, a boom at

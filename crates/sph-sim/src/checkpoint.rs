@@ -4,16 +4,16 @@
 //! order). A checkpoint records the case it belongs to; restarting with a different case is
 //! refused, except for `time.end`, which may be extended.
 
-use super::gauges::OilRoutes;
-use crate::case::Case;
 use crate::output::atomic::write_atomic_bytes;
 use crate::output::csv::CsvTable;
+use crate::recorders::RecorderState;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
+use sph_case::Case;
 use sph_physics::{Kind, Particles};
 use std::path::Path;
 
-const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-1\n";
+const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-2\n";
 
 /// What a checkpoint holds.
 #[derive(Clone, Debug)]
@@ -34,22 +34,10 @@ pub struct Checkpoint {
     pub next_vtu: f64,
     /// Next VTU file index.
     pub vtu_index: usize,
-    /// Diagnostics so far.
-    pub diagnostics: CsvTable,
-    /// Probe samples so far.
-    pub probes: CsvTable,
-    /// Gauge samples so far.
-    pub gauges: CsvTable,
-    /// Body samples so far.
-    pub bodies: CsvTable,
-    /// Oil-gate samples so far.
-    pub oil: CsvTable,
-    /// Per-phase statistics so far (one table per `output.phases` entry).
-    pub phase_tables: Vec<CsvTable>,
+    /// Every recorder's table and state so far, in the run's recorder order.
+    pub recorders: Vec<RecorderState>,
     /// VTU files so far (time, relative path).
     pub pvd_entries: Vec<(f64, String)>,
-    /// How the oil passed the boom gates so far.
-    pub oil_routes: OilRoutes,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -63,21 +51,9 @@ struct Header {
     next_diag: f64,
     next_vtu: f64,
     vtu_index: usize,
-    diag_header: Vec<String>,
-    diag_rows: Vec<Vec<Option<f64>>>,
-    probe_header: Vec<String>,
-    probe_rows: Vec<Vec<Option<f64>>>,
     pvd: Vec<(f64, String)>,
-    #[serde(default)]
-    phase_tables: Vec<StoredTable>,
-    #[serde(default)]
-    gauges: StoredTable,
-    #[serde(default)]
-    bodies: StoredTable,
-    #[serde(default)]
-    oil: StoredTable,
-    #[serde(default)]
-    oil_routes: Vec<Vec<u8>>,
+    /// Per recorder: file, table, extra state.
+    recorders: Vec<(String, StoredTable, Vec<Vec<u8>>)>,
 }
 
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
@@ -110,20 +86,18 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
         next_diag: c.next_diag,
         next_vtu: c.next_vtu,
         vtu_index: c.vtu_index,
-        diag_header: c.diagnostics.header().to_vec(),
-        diag_rows: rows_out(c.diagnostics.rows()),
-        probe_header: c.probes.header().to_vec(),
-        probe_rows: rows_out(c.probes.rows()),
         pvd: c.pvd_entries.clone(),
-        phase_tables: c
-            .phase_tables
+        recorders: c
+            .recorders
             .iter()
-            .map(|t| (t.header().to_vec(), rows_out(t.rows())))
+            .map(|r| {
+                (
+                    r.file.clone(),
+                    (r.table.header().to_vec(), rows_out(r.table.rows())),
+                    r.extra.clone(),
+                )
+            })
             .collect(),
-        gauges: (c.gauges.header().to_vec(), rows_out(c.gauges.rows())),
-        bodies: (c.bodies.header().to_vec(), rows_out(c.bodies.rows())),
-        oil: (c.oil.header().to_vec(), rows_out(c.oil.rows())),
-        oil_routes: c.oil_routes.routes.clone(),
     };
     let hj = serde_json::to_vec(&header)?;
     let mut out = Vec::with_capacity(hj.len() + ps.len() * 100 + 64);
@@ -216,13 +190,6 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         .chunks_exact(4)
         .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
         .collect();
-    let diagnostics = table_in(&header.diag_header, header.diag_rows);
-    let probes = table_in(&header.probe_header, header.probe_rows);
-    let phase_tables = header
-        .phase_tables
-        .into_iter()
-        .map(|(h, rows)| table_in(&h, rows))
-        .collect();
     Ok(Checkpoint {
         particles: ps,
         time: header.time,
@@ -232,18 +199,16 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         next_diag: header.next_diag,
         next_vtu: header.next_vtu,
         vtu_index: header.vtu_index,
-        diagnostics,
-        probes,
-        gauges: table_in(&header.gauges.0, header.gauges.1),
-        bodies: table_in(&header.bodies.0, header.bodies.1),
-        oil: table_in(&header.oil.0, header.oil.1),
+        recorders: header
+            .recorders
+            .into_iter()
+            .map(|(file, (h, rows), extra)| RecorderState {
+                file,
+                table: table_in(&h, rows),
+                extra,
+            })
+            .collect(),
         pvd_entries: header.pvd,
-        phase_tables,
-        // a checkpoint is written after the first sample
-        oil_routes: OilRoutes {
-            routes: header.oil_routes,
-            started: true,
-        },
     })
 }
 

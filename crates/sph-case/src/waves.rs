@@ -1,7 +1,7 @@
 //! The paddle motion laws of a case: from the case's `Motion` to the boundary layer's
 //! [`PaddleLaw`], with the derived wave parameters `sph check` prints.
 
-use crate::case::{Motion, Paddle};
+use crate::schema::{Motion, Paddle};
 use sph_boundaries::wavemaker::{hasselmann1973, CnoidalWave, LinearWave, SolitaryWave};
 use sph_boundaries::{Hermite, PaddleLaw};
 use std::fmt::Write;

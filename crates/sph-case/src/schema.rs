@@ -609,3 +609,77 @@ fn default_draught() -> f64 {
 fn default_boom_thickness() -> f64 {
     0.25
 }
+
+/// Constructors for building a case in code (an embedding program, a test) with every optional
+/// field at the default a case file gets when it leaves the field out.
+impl Case {
+    /// A case named `name` with gravity (0, −9.81) m/s² and the default outputs.
+    pub fn new(name: impl Into<String>, fluid: Fluid, geometry: Geometry, time: Time) -> Self {
+        Case {
+            name: name.into(),
+            description: String::new(),
+            gravity: default_gravity(),
+            fluid,
+            geometry,
+            time,
+            output: Output::default(),
+        }
+    }
+}
+
+impl Fluid {
+    /// Spacing `dx` (m), the phases and the blocks; every other field at its default.
+    pub fn new(dx: f64, phases: Vec<Phase>, blocks: Vec<Block>) -> Self {
+        Fluid {
+            dx,
+            h_factor: default_h_factor(),
+            kernel: KernelKind::default(),
+            phases,
+            blocks,
+            sound_speed: SoundSpeed::default(),
+            viscosity: Viscosity::default(),
+            background_pressure: 0.0,
+            shepard_interval: default_shepard(),
+            density_diffusion: DensityDiffusion::default(),
+            surface_tension: None,
+        }
+    }
+}
+
+impl Phase {
+    /// A phase of reference density `rho0` (kg/m³), μ = 1e-3 Pa·s, γ = 7.
+    pub fn new(name: impl Into<String>, rho0: f64) -> Self {
+        Phase {
+            name: name.into(),
+            rho0,
+            mu: default_mu(),
+            gamma: default_gamma(),
+            c0: None,
+        }
+    }
+}
+
+impl Geometry {
+    /// The walls, dynamic boundary particles, no paddles, damping zones or booms.
+    pub fn new(walls: Vec<Wall>) -> Self {
+        Geometry {
+            walls,
+            boundary: BoundaryModel::default(),
+            layers: None,
+            paddles: Vec::new(),
+            damping: Vec::new(),
+            booms: Vec::new(),
+        }
+    }
+}
+
+impl Time {
+    /// Run to `end` (s) at the default Courant number 0.2.
+    pub fn new(end: f64) -> Self {
+        Time {
+            end,
+            cfl: default_cfl(),
+            dt_max: None,
+        }
+    }
+}

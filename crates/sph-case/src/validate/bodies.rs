@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use super::{num, Bbox, Checker};
-use crate::case::schema::{Case, Motion};
+use crate::schema::{Case, Motion};
 
 /// The booms and the oil gates.
 pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) {
@@ -13,10 +13,10 @@ pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
         .geometry
         .layers
         .unwrap_or(match case.geometry.boundary {
-            crate::case::schema::BoundaryModel::Dynamic => {
+            crate::schema::BoundaryModel::Dynamic => {
                 (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32
             }
-            crate::case::schema::BoundaryModel::Repulsive => 1,
+            crate::schema::BoundaryModel::Repulsive => 1,
         });
     let mut names: HashMap<&str, String> = HashMap::new();
     for (i, b) in case.geometry.booms.iter().enumerate() {
@@ -66,7 +66,7 @@ pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
                 ),
             );
         }
-        if let crate::case::schema::BoomMotion::Towed { speed } = b.motion {
+        if let crate::schema::BoomMotion::Towed { speed } = b.motion {
             c.finite(
                 &format!("{base}.motion.speed"),
                 speed,
@@ -129,7 +129,7 @@ pub(super) fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
         }
         names.insert(&p.name, i);
         c.in_x_range(&format!("{base}.x"), p.x, "a paddle", walls_box, tol);
-        let (z0, z1) = crate::sim::build::paddle_extent(case, p);
+        let (z0, z1) = case.paddle_extent(p);
         if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
             c.err(
                 format!("{base}.z1"),
@@ -140,7 +140,7 @@ pub(super) fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
                 ),
             );
         }
-        let depth = crate::sim::build::paddle_depth(case, p);
+        let depth = case.paddle_depth(p);
         let depth_ok = c.positive(
             &format!("{base}.depth"),
             depth,
@@ -228,8 +228,8 @@ pub(super) fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
             Motion::File { .. } => false,
         };
         if ok && depth_ok {
-            let g = crate::sim::build::gravity_magnitude(case);
-            if let Err(e) = crate::sim::waves::paddle_law(p, depth, g) {
+            let g = case.gravity_magnitude();
+            if let Err(e) = crate::waves::paddle_law(p, depth, g) {
                 c.err(m, format!("expected a wave the paddle can make: {e}"));
             }
         }

@@ -174,9 +174,9 @@ pub fn write_atomic_via(
     result.with_context(|| format!("writing {}", path.display()))
 }
 
-#[cfg(test)]
-pub(crate) mod test_dir {
-    //! A self-removing scratch directory for the output writers' tests.
+#[doc(hidden)]
+pub mod test_dir {
+    //! A self-removing scratch directory for tests (of this crate and the crates above it).
 
     use std::path::{Path, PathBuf};
     use std::sync::atomic::{AtomicU64, Ordering};
@@ -184,11 +184,11 @@ pub(crate) mod test_dir {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
 
     /// A unique directory under the system temp dir, removed on drop.
-    pub(crate) struct TestDir(PathBuf);
+    pub struct TestDir(PathBuf);
 
     impl TestDir {
         /// Creates a new, empty directory whose name contains `tag`.
-        pub(crate) fn new(tag: &str) -> Self {
+        pub fn new(tag: &str) -> Self {
             let n = COUNTER.fetch_add(1, Ordering::Relaxed);
             let dir =
                 std::env::temp_dir().join(format!("boomsph-test-{tag}-{}-{n}", std::process::id()));
@@ -198,7 +198,7 @@ pub(crate) mod test_dir {
         }
 
         /// The directory's path.
-        pub(crate) fn path(&self) -> &Path {
+        pub fn path(&self) -> &Path {
             &self.0
         }
     }

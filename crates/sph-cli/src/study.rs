@@ -1,17 +1,16 @@
-//! The boom study (`cargo xtask boom-study`, the README's main job): the paper's oil-on-a-beach
+//! The boom study (`sph study`, the README's main job): the paper's oil-on-a-beach
 //! cases — no boom, and a fixed boom at skirt angles 0°, −30° and +30° — run at one resolution
 //! in parallel, with the share of the oil past x = 12.5 m at t = 10 s printed beside the
 //! paper's. With `--shifts`, every case is run again with the oil released ±Δx/2 off in x, for
 //! the sampling uncertainty of docs/validation.md. The `oil-beach` validation case runs the same
 //! study at its coarse resolution and checks it.
 
+use crate::plot::{line_plot, oil_plots, Series, Style};
 use anyhow::{anyhow, bail, Context, Result};
-use sph_cli::case::{apply_overrides, load_case, Case};
-use sph_cli::output::atomic::write_atomic_string;
-use sph_cli::output::csv::CsvTable;
-use sph_cli::plot::{line_plot, Series, Style};
-use sph_cli::sim::gauges::first_gate;
-use sph_cli::sim::{run, RunOptions, RunReport};
+use sph_case::{apply_overrides, load_case, parse_case_str, Block, Case};
+use sph_sim::output::atomic::write_atomic_string;
+use sph_sim::output::csv::CsvTable;
+use sph_sim::{run, GateSeries, RunOptions, RunReport};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -56,6 +55,33 @@ pub const CASES: [StudyCase; 4] = [
     },
 ];
 
+/// The study's case files as shipped in `cases/`, built into `sph` so that the study runs
+/// from any folder (`--cases DIR` reads them from a folder instead).
+const BUILT_IN: [&str; 4] = [
+    include_str!("../../../cases/oil-beach-no-boom.ron"),
+    include_str!("../../../cases/oil-beach-boom-0.ron"),
+    include_str!("../../../cases/oil-beach-boom-minus30.ron"),
+    include_str!("../../../cases/oil-beach-boom-plus30.ron"),
+];
+
+/// Reads study case `k` from `dir/<name>.ron`, or from the copy built into `sph` when `dir` is
+/// `None`.
+fn read_study_case(dir: Option<&Path>, k: usize) -> Result<(Case, PathBuf)> {
+    let file = format!("{}.ron", CASES[k].name);
+    match dir {
+        Some(dir) => {
+            let path = dir.join(file);
+            let case = load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?;
+            Ok((case, path))
+        }
+        None => {
+            let path = PathBuf::from("<built-in cases>").join(file);
+            let case = parse_case_str(BUILT_IN[k], &path).map_err(|e| anyhow!("{e}"))?;
+            Ok((case, path))
+        }
+    }
+}
+
 /// The time of the paper's answer (s).
 pub const T_PAPER: f64 = 10.0;
 
@@ -78,6 +104,8 @@ pub struct StudyOptions {
     pub jobs: usize,
     /// Threads in all.
     pub threads: usize,
+    /// The folder of the study's case files; `None`: the copies built into `sph`.
+    pub cases_dir: Option<PathBuf>,
     /// Output folder: one sub-folder per run.
     pub out: PathBuf,
     /// Write VTU files (and render them, when `render`).
@@ -132,21 +160,20 @@ pub struct GateSample {
 
 /// Loads a study case at spacing `dx`, its oil released `shift`·Δx off in x, ending at `end`.
 pub fn load_study_case(
-    root: &Path,
+    cases_dir: Option<&Path>,
     k: usize,
     dx: f64,
     shift: f64,
     end: Option<f64>,
 ) -> Result<Case> {
-    let path = root.join("cases").join(format!("{}.ron", CASES[k].name));
-    let case = load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?;
+    let (case, path) = read_study_case(cases_dir, k)?;
     let (oil, cx) = case
         .fluid
         .blocks
         .iter()
         .enumerate()
         .find_map(|(k, b)| match b {
-            sph_cli::case::Block::Circle { cx, .. } => Some((k, *cx)),
+            Block::Circle { cx, .. } => Some((k, *cx)),
             _ => None,
         })
         .ok_or_else(|| anyhow!("{}: no oil disc (a Circle block)", path.display()))?;
@@ -170,18 +197,18 @@ fn run_label(k: usize, shift: f64) -> String {
 
 /// Runs the study; rows in the order of `opts.cases` × `opts.shifts`. A failed run stops
 /// nothing else and is returned as an error in its slot.
-pub fn run_study(root: &Path, opts: &StudyOptions) -> Vec<(String, Result<StudyRow>)> {
+pub fn run_study(opts: &StudyOptions) -> Vec<(String, Result<StudyRow>)> {
     let jobs: Vec<(usize, f64)> = opts
         .cases
         .iter()
         .flat_map(|&k| opts.shifts.iter().map(move |&s| (k, s)))
         .collect();
     let per = (opts.threads / opts.jobs.clamp(1, jobs.len().max(1))).max(1);
-    let results = sph_cli::jobs::run_queue(jobs.len(), opts.jobs, &|j| {
+    let results = crate::jobs::run_queue(jobs.len(), opts.jobs, &|j| {
         let (k, shift) = jobs[j];
         let label = run_label(k, shift);
         eprintln!("  start {label} (dx = {} m, {per} thread(s))", opts.dx);
-        let r = run_one(root, opts, k, shift, per);
+        let r = run_one(opts, k, shift, per);
         match &r {
             Ok(row) => eprintln!(
                 "  done  {label}: {:.1} % past the gate at t = {} s ({:.0} s)",
@@ -197,24 +224,18 @@ pub fn run_study(root: &Path, opts: &StudyOptions) -> Vec<(String, Result<StudyR
         .collect()
 }
 
-fn run_one(
-    root: &Path,
-    opts: &StudyOptions,
-    k: usize,
-    shift: f64,
-    threads: usize,
-) -> Result<StudyRow> {
-    let case = load_study_case(root, k, opts.dx, shift, opts.end)?;
+fn run_one(opts: &StudyOptions, k: usize, shift: f64, threads: usize) -> Result<StudyRow> {
+    let case = load_study_case(opts.cases_dir.as_deref(), k, opts.dx, shift, opts.end)?;
     let dir = opts.out.join(run_label(k, shift));
     let mut ro = RunOptions::new(&dir);
     ro.threads = Some(threads);
-    ro.quiet = true;
     ro.write_vtu = opts.vtu;
     let t0 = Instant::now();
     let report = run(&case, &ro, &mut |_| {})?;
     let wall = t0.elapsed().as_secs_f64();
+    oil_plots(&report)?;
     if opts.render && opts.vtu {
-        sph_cli::render::render(&dir, &Default::default())
+        crate::render::render(&dir, &Default::default())
             .with_context(|| format!("rendering {}", dir.display()))?;
     }
     row_of(k, shift, &report, wall)
@@ -222,21 +243,15 @@ fn run_one(
 
 /// Reads the gate's figures of a finished run (the first gate of `oil.csv`).
 pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<StudyRow> {
-    let oil = &report.oil;
-    let (_, gate) = first_gate(oil.header())
+    let g = GateSeries::first(&report.oil)
         .ok_or_else(|| anyhow!("{}: the case has no oil gate", CASES[k].name))?;
-    let col = |q: &str| oil.column(&format!("{gate}_{q}"));
-    let t = oil.column("t").unwrap_or_default();
-    let pct = col("passed_percent").unwrap_or_default();
-    let cnt = col("passed_count").unwrap_or_default();
-    let under = col("under_percent");
-    let over = col("over_percent");
+    let (t, pct, cnt) = (&g.t, &g.passed_percent, &g.passed_count);
     let sample = |i: usize| GateSample {
         t: t[i],
         percent: pct[i],
         count: cnt[i],
-        under: under.as_ref().map_or(f64::NAN, |v| v[i]),
-        over: over.as_ref().map_or(f64::NAN, |v| v[i]),
+        under: g.under_percent.as_ref().map_or(f64::NAN, |v| v[i]),
+        over: g.over_percent.as_ref().map_or(f64::NAN, |v| v[i]),
     };
     if t.is_empty() {
         bail!("{}: oil.csv has no rows", CASES[k].name);
@@ -244,7 +259,10 @@ pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<Stu
     // the last sample at or before a time (samples fall on it within a step)
     let at = |tt: f64| t.iter().rposition(|&v| v <= tt + 1e-3).unwrap_or(0);
     let ip = at(T_PAPER);
-    let max_inside = col("inside_count").map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max));
+    let max_inside = g
+        .inside_count
+        .as_ref()
+        .map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max));
     let oil_particles = report
         .phases
         .iter()
@@ -386,7 +404,7 @@ pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -
     )
 }
 
-/// The command line of `cargo xtask boom-study`.
+/// The command line of `sph study`.
 #[derive(clap::Args)]
 pub struct Args {
     /// Particle spacing (m); default 0.1 (0.05 with --full).
@@ -410,23 +428,29 @@ pub struct Args {
     /// Threads in all (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Output folder (default out/boom-study/dx<dx>).
+    /// Output folder (default `out/boom-study/dx<dx>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Neither VTU files nor pictures.
     #[arg(long)]
     pub no_vtu: bool,
+    /// Read the four case files from this folder (default: `cases/` of the current folder
+    /// when it holds them, else the copies built into `sph`).
+    #[arg(long, value_name = "DIR")]
+    pub cases_dir: Option<PathBuf>,
 }
 
-/// `cargo xtask boom-study`: runs, writes, prints; whether every run succeeded.
+/// `sph study`: runs, writes, prints; whether every run succeeded.
 pub fn main(a: Args) -> Result<bool> {
-    let root = crate::validate::root();
+    let cases_dir = a.cases_dir.clone().or_else(|| {
+        let here = PathBuf::from("cases");
+        here.join(format!("{}.ron", CASES[0].name))
+            .is_file()
+            .then_some(here)
+    });
     let dx = match (a.dx, a.full) {
         (Some(d), _) => d,
-        (None, true) => {
-            let path = root.join("cases").join(format!("{}.ron", CASES[0].name));
-            load_case(&path, &[]).map_err(|e| anyhow!("{e}"))?.fluid.dx
-        }
+        (None, true) => read_study_case(cases_dir.as_deref(), 0)?.0.fluid.dx,
         (None, false) => 0.1,
     };
     let cases: Vec<usize> = if a.cases.is_empty() {
@@ -464,6 +488,7 @@ pub fn main(a: Args) -> Result<bool> {
         cases,
         jobs: a.jobs.unwrap_or(threads).min(n_runs),
         threads,
+        cases_dir,
         out: out.clone(),
         vtu: !a.no_vtu,
         render: !a.no_vtu,
@@ -474,7 +499,7 @@ pub fn main(a: Args) -> Result<bool> {
         out.display()
     );
     let t0 = Instant::now();
-    let rows = run_study(&root, &opts);
+    let rows = run_study(&opts);
     write_outputs(&out, &rows, dx)?;
     println!();
     print!("{}", table(&rows, dx));

@@ -1,5 +1,5 @@
 use super::*;
-use crate::case::schema::*;
+use crate::schema::*;
 
 /// A valid dam break: a water column in a 1.6 × 0.6 m tank, with an oil disc and a probe.
 fn dam() -> Case {

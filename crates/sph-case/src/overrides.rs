@@ -492,7 +492,7 @@ pub fn dotted_names(case: &Case) -> Vec<(String, String)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::schema::*;
+    use crate::schema::*;
     use sph_kernels::KernelKind;
 
     fn case() -> Case {

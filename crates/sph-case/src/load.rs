@@ -63,7 +63,7 @@ fn read_motion_files(case: &mut Case, file: &Path) -> Vec<FieldError> {
     let mut errors = Vec::new();
     for (i, p) in case.geometry.paddles.iter_mut().enumerate() {
         if let Motion::File { path, samples } = &mut p.motion {
-            match crate::sim::waves::read_motion_file(&dir.join(&*path)) {
+            match crate::waves::read_motion_file(&dir.join(&*path)) {
                 Ok(s) => *samples = s,
                 Err(e) => errors.push(FieldError::new(
                     format!("geometry.paddles.{i}.motion.path"),
@@ -332,7 +332,7 @@ fn ron_error(e: &SpannedError, src: &str, file: &Path) -> CaseError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::schema::*;
+    use crate::schema::*;
 
     /// A valid case with placeholders `DX`, `RAD`, `CLOSED`, `LAYERS`, `CFL`.
     const BASE: &str = r#"(
@@ -589,7 +589,7 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    const DOC: &str = include_str!("../../../../docs/case-format.md");
+    const DOC: &str = include_str!("../../../docs/case-format.md");
 
     fn documented_example() -> Case {
         let start = DOC.find("```ron\n").expect("a ```ron block") + "```ron\n".len();
@@ -695,7 +695,7 @@ mod tests {
             x: 0.1,
             follow: Some("boom".into()),
         });
-        let names = crate::case::overrides::dotted_names(&c);
+        let names = crate::overrides::dotted_names(&c);
         assert!(names.len() > 40, "{names:?}");
         for (path, _) in names {
             let parts: Vec<String> = path

@@ -1,0 +1,139 @@
+//! Quantities derived from a case as written: the wall lines, a paddle's extent and still-water
+//! depth, the still-water level, |g|, a boom at rest, and each fluid block as a
+//! [`Shape`] of `sph-boundaries`' geometry.
+
+use crate::schema::{Block, BoomSpec, Case, Paddle, Slip, Wall};
+use nalgebra::Point2;
+use sph_boundaries::{tank, Boom, Shape, WallLine, WallSet};
+
+impl Case {
+    /// The wall lines of the case's `geometry.walls`, in order.
+    pub fn wall_lines(&self) -> Vec<WallLine> {
+        let mut lines = Vec::new();
+        for w in &self.geometry.walls {
+            match w {
+                Wall::Tank {
+                    x0,
+                    z0,
+                    width,
+                    height,
+                    closed,
+                    side_slip,
+                    bed_slip,
+                } => lines.extend(tank(
+                    *x0,
+                    *z0,
+                    *width,
+                    *height,
+                    *closed,
+                    *side_slip == Slip::FreeSlip,
+                    *bed_slip == Slip::FreeSlip,
+                )),
+                Wall::Polyline { points, slip } => lines.push(WallLine {
+                    points: points.iter().map(|&(x, z)| Point2::new(x, z)).collect(),
+                    free_slip: *slip == Slip::FreeSlip,
+                }),
+            }
+        }
+        lines
+    }
+
+    /// The bottom and top (z0, z1) of a paddle (m): its own, else the walls' extent.
+    pub fn paddle_extent(&self, paddle: &Paddle) -> (f64, f64) {
+        let walls = WallSet::new(self.wall_lines());
+        let (_, wz0, _, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
+        (paddle.z0.unwrap_or(wz0), paddle.z1.unwrap_or(wz1))
+    }
+
+    /// The still-water depth in front of a paddle (m): its `depth`, else the top of the fluid
+    /// blocks minus the paddle's bottom.
+    pub fn paddle_depth(&self, paddle: &Paddle) -> f64 {
+        let top = self.blocks_top();
+        paddle.depth.unwrap_or(top - self.paddle_extent(paddle).0)
+    }
+
+    /// The wall line of a paddle's face: from its top down to its bottom, the fluid on +x.
+    pub fn paddle_line(&self, paddle: &Paddle) -> WallLine {
+        let (z0, z1) = self.paddle_extent(paddle);
+        WallLine {
+            points: vec![Point2::new(paddle.x, z1), Point2::new(paddle.x, z0)],
+            free_slip: false,
+        }
+    }
+
+    /// The top of the fluid blocks (m): the still-water level of the case as written
+    /// (−∞ without blocks).
+    pub fn blocks_top(&self) -> f64 {
+        self.fluid
+            .blocks
+            .iter()
+            .map(|b| b.bbox().3)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The boom of a case's boom entry, at rest.
+    pub fn boom_of(&self, spec: &BoomSpec) -> Boom {
+        Boom {
+            x: spec.x,
+            waterline: spec.waterline.unwrap_or_else(|| self.blocks_top()),
+            freeboard: spec.freeboard,
+            draught: spec.draught,
+            thickness: spec.thickness,
+            angle_deg: spec.angle,
+        }
+    }
+
+    /// |g| of a case (m/s²).
+    pub fn gravity_magnitude(&self) -> f64 {
+        (self.gravity.0.powi(2) + self.gravity.1.powi(2)).sqrt()
+    }
+
+    /// The index of the phase named `name` in `fluid.phases` (0 if there is none: a
+    /// validated case names only declared phases).
+    pub fn phase_index(&self, name: &str) -> u8 {
+        self.fluid
+            .phases
+            .iter()
+            .position(|p| p.name == name)
+            .unwrap_or(0) as u8
+    }
+}
+
+impl Block {
+    /// The block's region.
+    pub fn shape(&self) -> Shape<'_> {
+        match self {
+            Block::Rectangle { x0, z0, x1, z1, .. } => Shape::Rectangle {
+                x0: *x0,
+                z0: *z0,
+                x1: *x1,
+                z1: *z1,
+            },
+            Block::Circle { cx, cz, radius, .. } => Shape::Circle {
+                cx: *cx,
+                cz: *cz,
+                radius: *radius,
+            },
+            Block::Polygon { points, .. } => Shape::Polygon(points),
+        }
+    }
+
+    /// True if the point lies inside the block.
+    pub fn contains(&self, x: f64, z: f64) -> bool {
+        self.shape().contains(x, z)
+    }
+
+    /// Bounding box (xmin, zmin, xmax, zmax) of the block (m).
+    pub fn bbox(&self) -> (f64, f64, f64, f64) {
+        self.shape().bbox()
+    }
+
+    /// The name of the block's phase.
+    pub fn phase(&self) -> &str {
+        match self {
+            Block::Rectangle { phase, .. }
+            | Block::Circle { phase, .. }
+            | Block::Polygon { phase, .. } => phase,
+        }
+    }
+}

@@ -1,0 +1,386 @@
+//! The run's time-series outputs as recorders: one per table, each knowing its file, its
+//! header, how to take one row from the state at a sample, and what it must keep in a
+//! checkpoint. The run loop ([`crate::run`]) holds them as one list, in the order of
+//! [`recorders`], and samples, checkpoints, restores and writes them without naming any.
+//!
+//! Adding a table is one `Recorder` implementation and one line in [`recorders`].
+
+use crate::build::Built;
+use crate::gauges::{
+    body_header, body_row, gauge_header, gauge_row, oil_header, oil_row, OilRoutes,
+};
+use crate::output::csv::CsvTable;
+use crate::phase_diagnostics::{phase_stats, CSV_HEADER};
+use crate::probes::ProbeIndex;
+use sph_case::Case;
+use sph_kernels::Kernel;
+use sph_physics::{fixed_chunk_sum, Kind, Particles};
+
+/// The state a recorder sees at a sample: always between steps, after the corrector.
+pub struct At<'a, K: Kernel> {
+    /// The case being run.
+    pub case: &'a Case,
+    /// The built case.
+    pub built: &'a Built,
+    /// The solver's kernel.
+    pub kernel: &'a K,
+    /// The particles, in the solver's (cell) order.
+    pub particles: &'a Particles,
+    /// A k-d tree of the fluid particles, built once per sample when a probe, gauge or run-up
+    /// gauge needs it.
+    pub index: Option<&'a ProbeIndex>,
+    /// Simulated time (s).
+    pub t: f64,
+    /// Steps so far.
+    pub steps: u64,
+    /// The last Δt (s).
+    pub last_dt: f64,
+}
+
+/// What a recorder keeps in a checkpoint: its table so far and any other state (as byte
+/// vectors).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecorderState {
+    /// The recorder's file name (the key a restart matches by).
+    pub file: String,
+    /// Rows so far.
+    pub table: CsvTable,
+    /// Other state (the oil routes), opaque to the run loop.
+    pub extra: Vec<Vec<u8>>,
+}
+
+/// One output table of a run.
+pub trait Recorder<K: Kernel>: Send {
+    /// The file, relative to the output folder (e.g. `diagnostics.csv`).
+    fn file(&self) -> String;
+    /// The table so far.
+    fn table(&self) -> &CsvTable;
+    /// Adds the row of one sample.
+    fn sample(&mut self, at: &At<K>);
+    /// Whether the file is written: by default when the table has a column besides `t`.
+    fn written(&self) -> bool {
+        self.table().header().len() > 1
+    }
+    /// Extra state a checkpoint must keep (default: none).
+    fn extra(&self) -> Vec<Vec<u8>> {
+        Vec::new()
+    }
+    /// Takes back the table and extra state of a checkpoint.
+    fn restore(&mut self, state: RecorderState);
+    /// Whether the table needs the fluid k-d tree at a sample.
+    fn needs_index(&self) -> bool {
+        false
+    }
+    /// The checkpoint state.
+    fn state(&self) -> RecorderState {
+        RecorderState {
+            file: self.file(),
+            table: self.table().clone(),
+            extra: self.extra(),
+        }
+    }
+}
+
+/// The recorders of a case, in the order the files are written and the tables appear in
+/// [`crate::RunReport`]: diagnostics, probes, gauges, bodies, oil, then one per
+/// `output.phases` entry.
+pub fn recorders<K: Kernel>(case: &Case, built: &Built) -> Vec<Box<dyn Recorder<K>>> {
+    let mut r: Vec<Box<dyn Recorder<K>>> = vec![
+        Box::new(Diagnostics::new()),
+        Box::new(Probes::new(case)),
+        Box::new(Gauges::new(case)),
+        Box::new(Bodies::new(built)),
+        Box::new(Oil::new(case, built)),
+    ];
+    for name in &case.output.phases {
+        r.push(Box::new(PhaseTable::new(name, case.phase_index(name))));
+    }
+    r
+}
+
+fn table_of(header: &[String]) -> CsvTable {
+    CsvTable::new(&header.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// `diagnostics.csv`: t, step, Δt, kinetic energy, max speed, fluid outside the walls' box,
+/// the range of ρ/ρ0 and of the fluid pressure.
+pub struct Diagnostics(CsvTable);
+
+/// Columns of `diagnostics.csv`.
+pub const DIAGNOSTICS_HEADER: [&str; 10] = [
+    "t",
+    "step",
+    "dt",
+    "kinetic_energy",
+    "max_speed",
+    "fluid_outside",
+    "min_rho_ratio",
+    "max_rho_ratio",
+    "min_fluid_pressure",
+    "max_fluid_pressure",
+];
+
+impl Diagnostics {
+    /// An empty table.
+    pub fn new() -> Self {
+        Diagnostics(CsvTable::new(&DIAGNOSTICS_HEADER))
+    }
+}
+
+impl Default for Diagnostics {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Diagnostics {
+    fn file(&self) -> String {
+        "diagnostics.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.0
+    }
+    fn written(&self) -> bool {
+        true
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.0 = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        self.0.push(diag_row(at));
+    }
+}
+
+fn diag_row<K: Kernel>(at: &At<K>) -> Vec<f64> {
+    let ps = at.particles;
+    let n = ps.len();
+    let ke = fixed_chunk_sum(n, |i| {
+        if ps.kind[i] == Kind::Fluid {
+            0.5 * ps.mass[i] * (ps.vx[i] * ps.vx[i] + ps.vz[i] * ps.vz[i])
+        } else {
+            0.0
+        }
+    });
+    let mut vmax = 0.0f64;
+    let mut outside = 0usize;
+    let mut rmin = f64::INFINITY;
+    let mut rmax = 0.0f64;
+    let mut pmin = f64::INFINITY;
+    let mut pmax = f64::NEG_INFINITY;
+    let (x0, z0, x1, z1) = at.built.walls.bbox().unwrap_or((0.0, 0.0, 0.0, 0.0));
+    for i in 0..n {
+        if ps.kind[i] != Kind::Fluid {
+            continue;
+        }
+        vmax = vmax.max((ps.vx[i] * ps.vx[i] + ps.vz[i] * ps.vz[i]).sqrt());
+        if ps.x[i] < x0 || ps.x[i] > x1 || ps.z[i] < z0 || ps.z[i] > z1 + (z1 - z0) {
+            outside += 1;
+        }
+        let r = ps.rho[i] / at.built.params.phases[ps.phase[i] as usize].eos.rho0;
+        rmin = rmin.min(r);
+        rmax = rmax.max(r);
+        pmin = pmin.min(ps.p[i]);
+        pmax = pmax.max(ps.p[i]);
+    }
+    vec![
+        at.t,
+        at.steps as f64,
+        at.last_dt,
+        ke,
+        vmax,
+        outside as f64,
+        if rmin.is_finite() { rmin } else { 1.0 },
+        if rmax > 0.0 { rmax } else { 1.0 },
+        if pmin.is_finite() { pmin } else { 0.0 },
+        if pmax.is_finite() { pmax } else { 0.0 },
+    ]
+}
+
+/// `probes.csv`: p, u_x, u_z and the fluid fraction at each `output.probes` point.
+pub struct Probes {
+    table: CsvTable,
+    points: Vec<(f64, f64)>,
+}
+
+impl Probes {
+    /// An empty table for the case's probes.
+    pub fn new(case: &Case) -> Self {
+        let mut h = vec!["t".to_string()];
+        for pr in &case.output.probes {
+            for q in ["p", "vx", "vz", "fluid_fraction"] {
+                h.push(format!("{}_{}", pr.name, q));
+            }
+        }
+        Probes {
+            table: table_of(&h),
+            points: case.output.probes.iter().map(|p| (p.x, p.z)).collect(),
+        }
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Probes {
+    fn file(&self) -> String {
+        "probes.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.table
+    }
+    fn written(&self) -> bool {
+        true
+    }
+    fn needs_index(&self) -> bool {
+        !self.points.is_empty()
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.table = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        let mut row = vec![at.t];
+        if let Some(idx) = at.index.filter(|_| !self.points.is_empty()) {
+            for &(x, z) in &self.points {
+                let v = idx.sample(at.kernel, at.particles, x, z);
+                row.extend([v.p, v.vx, v.vz, v.fluid_fraction]);
+            }
+        }
+        self.table.push(row);
+    }
+}
+
+/// `gauges.csv`: the free-surface elevation at each wave gauge and the run-up.
+pub struct Gauges(CsvTable);
+
+impl Gauges {
+    /// An empty table for the case's gauges.
+    pub fn new(case: &Case) -> Self {
+        Gauges(table_of(&gauge_header(case)))
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Gauges {
+    fn file(&self) -> String {
+        "gauges.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.0
+    }
+    fn needs_index(&self) -> bool {
+        self.0.header().len() > 1
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.0 = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        self.0.push(gauge_row(
+            at.kernel,
+            at.particles,
+            at.index,
+            at.case,
+            at.built,
+            at.t,
+        ));
+    }
+}
+
+/// `bodies.csv`: each moving body's displacement, velocity, force and moment.
+pub struct Bodies(CsvTable);
+
+impl Bodies {
+    /// An empty table for the built case's bodies.
+    pub fn new(built: &Built) -> Self {
+        Bodies(table_of(&body_header(built)))
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Bodies {
+    fn file(&self) -> String {
+        "bodies.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.0
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.0 = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        self.0.push(body_row(at.particles, at.built, at.t));
+    }
+}
+
+/// `oil.csv`: the oil past each gate and boom, with the routes it took (kept in checkpoints).
+pub struct Oil {
+    table: CsvTable,
+    routes: OilRoutes,
+}
+
+impl Oil {
+    /// An empty table for the case's gates and booms.
+    pub fn new(case: &Case, built: &Built) -> Self {
+        Oil {
+            table: table_of(&oil_header(case, built)),
+            routes: OilRoutes::new(case, built, built.particles.len()),
+        }
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Oil {
+    fn file(&self) -> String {
+        "oil.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.table
+    }
+    fn extra(&self) -> Vec<Vec<u8>> {
+        self.routes.routes.clone()
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.table = s.table;
+        if s.extra.len() == self.routes.routes.len() {
+            // a checkpoint is written after the first sample
+            self.routes = OilRoutes {
+                routes: s.extra,
+                started: true,
+            };
+        }
+    }
+    fn sample(&mut self, at: &At<K>) {
+        let row = oil_row(at.particles, at.case, at.built, at.t, &mut self.routes);
+        self.table.push(row);
+    }
+}
+
+/// `phase_<name>.csv`: the statistics of one phase (`output.phases`).
+pub struct PhaseTable {
+    name: String,
+    phase: u8,
+    table: CsvTable,
+}
+
+impl PhaseTable {
+    /// An empty table for phase `phase`, named `name`.
+    pub fn new(name: &str, phase: u8) -> Self {
+        PhaseTable {
+            name: name.to_string(),
+            phase,
+            table: CsvTable::new(&CSV_HEADER),
+        }
+    }
+}
+
+impl<K: Kernel> Recorder<K> for PhaseTable {
+    fn file(&self) -> String {
+        format!("phase_{}.csv", self.name)
+    }
+    fn table(&self) -> &CsvTable {
+        &self.table
+    }
+    fn written(&self) -> bool {
+        true
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.table = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        let st = phase_stats(at.kernel, at.particles, self.phase, at.case.fluid.dx, at.t);
+        self.table.push(st.row());
+    }
+}

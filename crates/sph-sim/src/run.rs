@@ -1,0 +1,515 @@
+//! Running a case: the time loop with its outputs (VTU + PVD, the recorders' CSV tables,
+//! `summary.json`, checkpoints), progress reported through [`Progress`].
+
+use super::build::{build, Built};
+use super::checkpoint::{self, Checkpoint};
+use super::gauges::{oil_profile, GateSeries};
+use super::probes::ProbeIndex;
+use super::recorders::{recorders, At, Recorder};
+use crate::output::csv::CsvTable;
+use crate::output::summary::{peak_memory_bytes, Summary};
+use crate::output::vtu::{write_vtu, Frame, Pvd};
+use anyhow::{bail, Context, Result};
+use sph_case::Case;
+use sph_kernels::{with_kernel, Kernel};
+use sph_physics::{Particles, Solver};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// Number of threads (default: all cores).
+    pub threads: Option<usize>,
+    /// Continue from `out_dir/checkpoint.bin` if present.
+    pub restart: bool,
+    /// Write VTU snapshots (at `output.vtu_interval`).
+    pub write_vtu: bool,
+}
+
+impl RunOptions {
+    /// Options writing into `out_dir`, all threads, with VTU output.
+    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
+        RunOptions {
+            out_dir: out_dir.into(),
+            threads: None,
+            restart: false,
+            write_vtu: true,
+        }
+    }
+}
+
+/// The state handed to an observer at every diagnostics sample.
+pub struct Sample<'a> {
+    /// Simulated time (s).
+    pub t: f64,
+    /// Steps so far.
+    pub step: u64,
+    /// The particles (in cell order).
+    pub particles: &'a Particles,
+    /// The built case (parameters, walls, origin).
+    pub built: &'a Built,
+}
+
+/// What a run produced.
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    /// Run summary (also `summary.json`).
+    pub summary: Summary,
+    /// Diagnostics time series (also `diagnostics.csv`).
+    pub diagnostics: CsvTable,
+    /// Probe time series (also `probes.csv`).
+    pub probes: CsvTable,
+    /// Free-surface and run-up gauges (also `gauges.csv`).
+    pub gauges: CsvTable,
+    /// Moving bodies: displacement, velocity, force (also `bodies.csv`).
+    pub bodies: CsvTable,
+    /// Oil at the gates and booms (also `oil.csv`).
+    pub oil: CsvTable,
+    /// Per-phase statistics of the phases in `output.phases` (name, table; also
+    /// `phase_<name>.csv`).
+    pub phases: Vec<(String, CsvTable)>,
+    /// The output folder.
+    pub out_dir: PathBuf,
+}
+
+/// The files of a run's fixed time-series tables, in the order of [`RunReport`]'s fields
+/// (diagnostics, probes, gauges, bodies, oil): the first five recorders of
+/// [`recorders`](super::recorders::recorders), read back by [`RunReport::read`].
+const TABLE_FILES: [&str; 5] = [
+    "diagnostics.csv",
+    "probes.csv",
+    "gauges.csv",
+    "bodies.csv",
+    "oil.csv",
+];
+
+/// What a run reports as it goes, for a progress bar or a log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProgressInfo {
+    /// Simulated time (s).
+    pub t: f64,
+    /// The end time (s).
+    pub end: f64,
+    /// Steps so far.
+    pub steps: u64,
+    /// Steps per wall second since this run (or restart) began.
+    pub steps_per_s: f64,
+    /// The last Δt (s).
+    pub dt: f64,
+}
+
+/// Receives a run's progress about five times a wall second, and once at the end.
+pub trait Progress {
+    /// The run has advanced.
+    fn update(&mut self, info: &ProgressInfo);
+    /// The run has finished or stopped.
+    fn finish(&mut self) {}
+}
+
+/// No progress reporting.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn update(&mut self, _: &ProgressInfo) {}
+}
+
+impl RunReport {
+    /// The report of a finished run, read back from its output folder `dir` (`summary.json`
+    /// and the CSV tables; a table the run did not write is empty), so that a long run can be
+    /// analysed again without being run again.
+    ///
+    /// # Errors
+    ///
+    /// No `summary.json` in `dir` (the run did not finish: `sph run --restart` continues it),
+    /// or a file that cannot be read or parsed.
+    pub fn read(dir: &Path) -> Result<RunReport> {
+        let summary_path = dir.join("summary.json");
+        if !summary_path.exists() {
+            bail!(
+                "{} has no summary.json: the run there did not finish (`sph run --restart --out {}` continues it from its checkpoint)",
+                dir.display(),
+                dir.display()
+            );
+        }
+        let text = std::fs::read_to_string(&summary_path)
+            .with_context(|| format!("reading {}", summary_path.display()))?;
+        let summary: Summary = serde_json::from_str(&text)
+            .with_context(|| format!("parsing {}", summary_path.display()))?;
+        let table = |name: &str| -> Result<CsvTable> {
+            let path = dir.join(name);
+            if path.exists() {
+                CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))
+            } else {
+                Ok(CsvTable::default())
+            }
+        };
+        let mut phases = Vec::new();
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .collect();
+        entries.sort();
+        for path in entries {
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+            if let Some(phase) = name
+                .as_deref()
+                .and_then(|n| n.strip_prefix("phase_"))
+                .and_then(|n| n.strip_suffix(".csv"))
+            {
+                let t =
+                    CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))?;
+                phases.push((phase.to_string(), t));
+            }
+        }
+        let [diagnostics, probes, gauges, bodies, oil] = TABLE_FILES.map(table);
+        Ok(RunReport {
+            summary,
+            diagnostics: diagnostics?,
+            probes: probes?,
+            gauges: gauges?,
+            bodies: bodies?,
+            oil: oil?,
+            phases,
+            out_dir: dir.to_path_buf(),
+        })
+    }
+}
+
+/// Runs a validated case. `observer` is called at t = 0 and at every diagnostics sample.
+pub fn run(
+    case: &Case,
+    opts: &RunOptions,
+    observer: &mut (dyn FnMut(&Sample) + Send),
+) -> Result<RunReport> {
+    run_with_progress(case, opts, observer, &mut NoProgress)
+}
+
+/// [`run`], reporting progress to `progress`.
+pub fn run_with_progress(
+    case: &Case,
+    opts: &RunOptions,
+    observer: &mut (dyn FnMut(&Sample) + Send),
+    progress: &mut (dyn Progress + Send),
+) -> Result<RunReport> {
+    let threads = opts.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    pool.install(|| {
+        with_kernel!(case.fluid.kernel, K => {
+            let mut r = Run::<K>::new(case, opts, threads)?;
+            r.run(observer, progress)
+        })
+    })
+}
+
+/// The output schedule (s), kept in checkpoints.
+struct Schedule {
+    next_diag: f64,
+    diag_dt: f64,
+    next_vtu: f64,
+    vtu_dt: f64,
+    vtu_index: usize,
+}
+
+/// One run in progress: the solver, its recorders and its schedule.
+struct Run<'a, K: Kernel> {
+    case: &'a Case,
+    opts: &'a RunOptions,
+    threads: usize,
+    built: Built,
+    solver: Solver<K>,
+    recorders: Vec<Box<dyn Recorder<K>>>,
+    sched: Schedule,
+    pvd: Pvd,
+    ckpt_path: PathBuf,
+}
+
+impl<'a, K: Kernel> Run<'a, K> {
+    /// Builds the case and, with `--restart` and a checkpoint present, takes up its state.
+    fn new(case: &'a Case, opts: &'a RunOptions, threads: usize) -> Result<Self> {
+        let out = &opts.out_dir;
+        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        let built = build(case);
+        let end = case.time.end;
+        let solver = Solver::new(built.particles.clone(), built.params.clone(), built.limit);
+        let mut r = Run {
+            case,
+            opts,
+            threads,
+            recorders: recorders(case, &built),
+            solver,
+            sched: Schedule {
+                next_diag: 0.0,
+                diag_dt: case.output.diagnostics_interval.unwrap_or(end / 200.0),
+                next_vtu: 0.0,
+                vtu_dt: if opts.write_vtu {
+                    case.output.vtu_interval.unwrap_or(end / 50.0)
+                } else {
+                    0.0
+                },
+                vtu_index: 0,
+            },
+            built,
+            pvd: Pvd::new(),
+            ckpt_path: out.join("checkpoint.bin"),
+        };
+        if opts.restart && r.ckpt_path.exists() {
+            r.restore(checkpoint::read(&r.ckpt_path, case)?);
+        }
+        Ok(r)
+    }
+
+    fn restore(&mut self, c: Checkpoint) {
+        let s = &mut self.solver;
+        s.particles = c.particles;
+        s.time = c.time;
+        s.steps = c.steps;
+        s.force_evaluations = c.force_evaluations;
+        s.last_dt = c.last_dt;
+        self.sched.next_diag = c.next_diag;
+        self.sched.next_vtu = c.next_vtu;
+        self.sched.vtu_index = c.vtu_index;
+        for state in c.recorders {
+            if let Some(r) = self.recorders.iter_mut().find(|r| r.file() == state.file) {
+                r.restore(state);
+            }
+        }
+        for (t, f) in c.pvd_entries {
+            self.pvd.push(t, f);
+        }
+    }
+
+    fn checkpoint(&self) -> Checkpoint {
+        let s = &self.solver;
+        Checkpoint {
+            particles: s.particles.clone(),
+            time: s.time,
+            steps: s.steps,
+            force_evaluations: s.force_evaluations,
+            last_dt: s.last_dt,
+            next_diag: self.sched.next_diag,
+            next_vtu: self.sched.next_vtu,
+            vtu_index: self.sched.vtu_index,
+            recorders: self.recorders.iter().map(|r| r.state()).collect(),
+            pvd_entries: self.pvd.entries().to_vec(),
+        }
+    }
+
+    /// The time loop: sample, write frames, step; checkpoint every `checkpoint_wall_s`.
+    fn run(
+        &mut self,
+        observer: &mut (dyn FnMut(&Sample) + Send),
+        progress: &mut (dyn Progress + Send),
+    ) -> Result<RunReport> {
+        let end = self.case.time.end;
+        let ckpt_every = self.case.output.checkpoint_wall_s.unwrap_or(600.0);
+        let start = Instant::now();
+        let steps0 = self.solver.steps;
+        let mut last_ckpt = Instant::now();
+        let mut last_report = Instant::now();
+        loop {
+            let t = self.solver.time;
+            let done = t >= end * (1.0 - 1e-12);
+            if t >= self.sched.next_diag - 1e-12 || done {
+                self.sample(observer)?;
+            }
+            if self.sched.vtu_dt > 0.0 && (t >= self.sched.next_vtu - 1e-12 || done) {
+                self.write_frame()?;
+            }
+            if done {
+                break;
+            }
+            self.solver.step(&self.built.motion);
+            if last_report.elapsed().as_secs_f64() > 0.2 {
+                progress.update(&ProgressInfo {
+                    t: self.solver.time,
+                    end,
+                    steps: self.solver.steps,
+                    steps_per_s: (self.solver.steps - steps0) as f64
+                        / start.elapsed().as_secs_f64(),
+                    dt: self.solver.last_dt,
+                });
+                last_report = Instant::now();
+            }
+            if ckpt_every > 0.0 && last_ckpt.elapsed().as_secs_f64() > ckpt_every {
+                self.write_tables()?;
+                checkpoint::write(&self.ckpt_path, self.case, &self.checkpoint())?;
+                last_ckpt = Instant::now();
+            }
+        }
+        progress.finish();
+        self.finish(start.elapsed().as_secs_f64(), self.solver.steps - steps0)
+    }
+
+    /// One diagnostics sample: every recorder's row, then the observer.
+    fn sample(&mut self, observer: &mut (dyn FnMut(&Sample) + Send)) -> Result<()> {
+        let s = &self.solver;
+        let t = s.time;
+        let ps = &s.particles;
+        if ps.x.iter().chain(ps.z.iter()).any(|v| !v.is_finite()) {
+            bail!(
+                "the simulation diverged at t = {t:.6} s (step {}): non-finite positions",
+                s.steps
+            );
+        }
+        // one fluid index per sample, shared by the probes and the gauges
+        let index = self
+            .recorders
+            .iter()
+            .any(|r| r.needs_index())
+            .then(|| ProbeIndex::new(ps));
+        let at = At {
+            case: self.case,
+            built: &self.built,
+            kernel: &s.kernel,
+            particles: ps,
+            index: index.as_ref(),
+            t,
+            steps: s.steps,
+            last_dt: s.last_dt,
+        };
+        for r in &mut self.recorders {
+            r.sample(&at);
+        }
+        observer(&Sample {
+            t,
+            step: s.steps,
+            particles: ps,
+            built: &self.built,
+        });
+        while self.sched.next_diag <= t + 1e-12 {
+            self.sched.next_diag += self.sched.diag_dt;
+        }
+        Ok(())
+    }
+
+    /// `vtu/particles_NNNNN.vtu` of the current state, and `particles.pvd` rewritten.
+    fn write_frame(&mut self) -> Result<()> {
+        let out = &self.opts.out_dir;
+        let t = self.solver.time;
+        let name = format!("particles_{:05}.vtu", self.sched.vtu_index);
+        write_frame(&out.join("vtu").join(&name), &self.solver.particles, t)?;
+        self.pvd.push(t, format!("vtu/{name}"));
+        self.pvd.write(&out.join("particles.pvd"))?;
+        self.sched.vtu_index += 1;
+        while self.sched.next_vtu <= t + 1e-12 {
+            self.sched.next_vtu += self.sched.vtu_dt;
+        }
+        Ok(())
+    }
+
+    /// Every recorder's file that is written.
+    fn write_tables(&self) -> Result<()> {
+        for r in self.recorders.iter().filter(|r| r.written()) {
+            r.table().write(&self.opts.out_dir.join(r.file()))?;
+        }
+        Ok(())
+    }
+
+    /// The final tables, `summary.json`, `oil_profile.csv`; the checkpoint is removed.
+    fn finish(&mut self, wall: f64, steps: u64) -> Result<RunReport> {
+        let out = &self.opts.out_dir;
+        self.write_tables()?;
+        let s = &self.solver;
+        let n_total = s.particles.len();
+        let n_fluid = s.particles.n_fluid();
+        let rate = |n: usize| {
+            if wall > 0.0 {
+                n as f64 * steps as f64 / wall
+            } else {
+                0.0
+            }
+        };
+        let summary = Summary {
+            case: self.case.name.clone(),
+            particles: n_total,
+            fluid_particles: n_fluid,
+            boundary_particles: n_total - n_fluid,
+            steps: s.steps,
+            force_evaluations: s.force_evaluations,
+            threads: self.threads,
+            wall_time_s: wall,
+            simulated_time_s: s.time,
+            particle_steps_per_s: rate(n_total),
+            fluid_particle_steps_per_s: rate(n_fluid),
+            peak_memory_bytes: peak_memory_bytes(),
+            bytes_per_particle: s.bytes_per_particle(),
+            extra: Default::default(),
+        };
+        summary.write(&out.join("summary.json"))?;
+        write_oil_profile(out, &s.particles, &self.built)?;
+        if self.ckpt_path.exists() {
+            // the run finished: its checkpoint is no longer needed
+            let _ = std::fs::remove_file(&self.ckpt_path);
+        }
+        let mut tables = self.recorders.iter().map(|r| r.table().clone());
+        let mut next = || tables.next().unwrap_or_default();
+        let [diagnostics, probes, gauges, bodies, oil] = [(); 5].map(|_| next());
+        let phases = self
+            .case
+            .output
+            .phases
+            .iter()
+            .map(|n| (n.clone(), next()))
+            .collect();
+        Ok(RunReport {
+            summary,
+            diagnostics,
+            probes,
+            gauges,
+            bodies,
+            oil,
+            phases,
+            out_dir: out.clone(),
+        })
+    }
+}
+
+impl RunReport {
+    /// The oil gates' time series (`oil.csv`), typed; empty for a case without oil or gates.
+    pub fn gates(&self) -> Vec<GateSeries> {
+        GateSeries::all(&self.oil)
+    }
+}
+
+/// For a case with oil: `oil_profile.csv`, the final oil thickness along x.
+fn write_oil_profile(out: &Path, ps: &Particles, built: &Built) -> Result<()> {
+    let (x0, x1) = built.walls.bbox().map_or((0.0, 1.0), |b| (b.0, b.2));
+    let profile = oil_profile(ps, x0, x1, built.params.dx);
+    if profile.is_empty() {
+        return Ok(());
+    }
+    let mut table = CsvTable::new(&["x", "thickness", "particles"]);
+    for r in &profile {
+        table.push(r.to_vec());
+    }
+    table.write(&out.join("oil_profile.csv"))?;
+    Ok(())
+}
+
+fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
+    let kind: Vec<u8> = ps.kind.iter().map(|&k| k as u8).collect();
+    let frame = Frame {
+        x: &ps.x,
+        z: &ps.z,
+        vx: &ps.vx,
+        vz: &ps.vz,
+        rho: &ps.rho,
+        p: &ps.p,
+        phase: &ps.phase,
+        kind: &kind,
+        id: &ps.id,
+        body: &ps.body,
+    };
+    write_vtu(path, &frame, t).with_context(|| format!("writing {}", path.display()))
+}
