@@ -187,8 +187,9 @@ fn main() -> ExitCode {
 /// `sph run`: exit status 0 on success, 1 when the run (or its pictures) failed.
 fn run_command(c: &Case, opts: &RunOptions, quiet: bool, render: bool) -> ExitCode {
     let mut bar = Bar::new(c.time.end, quiet);
-    let report =
-        run_with_progress(c, opts, &mut |_| {}, &mut bar).and_then(|r| oil_plots(&r).map(|()| r));
+    let report = run_with_progress(c, opts, &mut |_| {}, &mut bar)
+        .map_err(anyhow::Error::from)
+        .and_then(|r| oil_plots(&r).map(|()| r));
     let r = match report {
         Ok(r) => r,
         Err(e) => {

@@ -10,6 +10,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use anyhow::{anyhow, bail, Context, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use sph_sim::output::atomic::write_atomic_via;
@@ -254,6 +255,61 @@ fn legend_position(series: &[Series], x: (f64, f64), y: (f64, f64)) -> SeriesLab
     best
 }
 
+/// The chart [`draw`] draws into.
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws one series (each finite piece of it) with its legend entry; whether it has a label.
+fn draw_series<'a>(chart: &mut Chart<'a, 'a>, s: &'a Series, colour: RGBColor) -> Result<bool> {
+    let mut any_label = false;
+    let mut pieces = finite_segments(&s.points);
+    // Draw at least once (possibly nothing) so that every labelled series has a legend
+    // entry, even one without finite points.
+    if pieces.is_empty() {
+        pieces.push(Vec::new());
+    }
+    let mut first = true;
+    for piece in pieces {
+        let anno = match s.style {
+            Style::Line => chart
+                .draw_series(LineSeries::new(piece, colour.stroke_width(2)))
+                .map_err(|e| anyhow!("{e}"))?,
+            Style::Dashed => chart
+                .draw_series(DashedLineSeries::new(piece, 8, 5, colour.stroke_width(2)))
+                .map_err(|e| anyhow!("{e}"))?,
+            Style::Markers => chart
+                .draw_series(
+                    piece
+                        .into_iter()
+                        .map(|p| Circle::new(p, 3, colour.filled())),
+                )
+                .map_err(|e| anyhow!("{e}"))?,
+        };
+        if first && !s.label.is_empty() {
+            any_label = true;
+            let anno = anno.label(s.label.as_str());
+            let stroke = colour.stroke_width(2);
+            match s.style {
+                Style::Line => {
+                    anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], stroke));
+                }
+                Style::Dashed => {
+                    anno.legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (7, 0)], stroke)
+                            + PathElement::new(vec![(13, 0), (20, 0)], stroke)
+                    });
+                }
+                Style::Markers => {
+                    anno.legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
+                }
+            }
+        }
+        first = false;
+    }
+    Ok(any_label)
+}
+
 /// Renders the plot into the PNG file `target`.
 fn draw(target: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<()> {
     let all = || series.iter().flat_map(|s| s.points.iter());
@@ -285,54 +341,7 @@ fn draw(target: &Path, title: &str, x_label: &str, y_label: &str, series: &[Seri
 
     let mut any_label = false;
     for (i, s) in series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
-        let mut pieces = finite_segments(&s.points);
-        // Draw at least once (possibly nothing) so that every labelled series has a legend
-        // entry, even one without finite points.
-        if pieces.is_empty() {
-            pieces.push(Vec::new());
-        }
-        let mut first = true;
-        for piece in pieces {
-            let anno = match s.style {
-                Style::Line => chart
-                    .draw_series(LineSeries::new(piece, colour.stroke_width(2)))
-                    .map_err(|e| anyhow!("{e}"))?,
-                Style::Dashed => chart
-                    .draw_series(DashedLineSeries::new(piece, 8, 5, colour.stroke_width(2)))
-                    .map_err(|e| anyhow!("{e}"))?,
-                Style::Markers => chart
-                    .draw_series(
-                        piece
-                            .into_iter()
-                            .map(|p| Circle::new(p, 3, colour.filled())),
-                    )
-                    .map_err(|e| anyhow!("{e}"))?,
-            };
-            if first && !s.label.is_empty() {
-                any_label = true;
-                let anno = anno.label(s.label.as_str());
-                let stroke = colour.stroke_width(2);
-                match s.style {
-                    Style::Line => {
-                        anno.legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], stroke)
-                        });
-                    }
-                    Style::Dashed => {
-                        anno.legend(move |(x, y)| {
-                            EmptyElement::at((x, y))
-                                + PathElement::new(vec![(0, 0), (7, 0)], stroke)
-                                + PathElement::new(vec![(13, 0), (20, 0)], stroke)
-                        });
-                    }
-                    Style::Markers => {
-                        anno.legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
-                    }
-                }
-            }
-            first = false;
-        }
+        any_label |= draw_series(&mut chart, s, COLOURS[i % COLOURS.len()])?;
     }
 
     if any_label {

@@ -2,7 +2,8 @@
 
 use sph_boundaries::{fill_lattice, BodyLaw, Boom, RigidBodies, Shape, WallParticle, WallSet};
 use sph_case::{
-    paddle_law, BoomMotion, BoundaryModel, Case, DensityDiffusionModel, ViscosityModel, WaveInfo,
+    paddle_law, BoomMotion, BoomSpec, BoundaryModel, Case, DensityDiffusionModel, Paddle,
+    ViscosityModel, WaveInfo,
 };
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
@@ -74,9 +75,76 @@ pub fn fluid_points(case: &Case, walls: &WallSet, origin: (f64, f64)) -> Vec<(f6
 pub fn build(case: &Case) -> Built {
     let f = &case.fluid;
     let dx = f.dx;
-    let h = f.h_factor * dx;
     let walls = WallSet::new(case.wall_lines());
     let (wx0, wz0, wx1, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
+    let origin = (wx0, wz0);
+    let layers = layer_count(case);
+    let fluid = fluid_points(case, &fluid_walls(case), origin);
+    let column = FluidColumn::of(&fluid, dx);
+    let c0 = reference_sound_speed(case, column.height);
+    let params = params_of(case, c0, &column);
+
+    let mut ps = Particles::default();
+    for &(x, z, phase) in &fluid {
+        let rho0 = params.phases[phase as usize].eos.rho0;
+        ps.push(NewParticle {
+            x,
+            z,
+            vx: 0.0,
+            vz: 0.0,
+            rho: rho0,
+            mass: rho0 * dx * dx,
+            phase,
+            kind: Kind::Fluid,
+            flags: 0,
+            body: 0,
+            normal: (0.0, 0.0),
+        });
+    }
+    let rho_ref = f.phases[0].rho0;
+    for w in walls.particles(dx, layers) {
+        ps.push(boundary_particle(&w, FIXED_BODY, rho_ref, dx));
+    }
+    let mut bodies = Vec::new();
+    for paddle in &case.geometry.paddles {
+        let b = paddle_body(case, paddle, bodies.len() as u16 + 1, layers, &mut ps);
+        bodies.push(b);
+    }
+    for spec in &case.geometry.booms {
+        let b = boom_body(case, spec, bodies.len() as u16 + 1, layers, &mut ps);
+        bodies.push(b);
+    }
+    let motion = RigidBodies {
+        laws: bodies.iter().map(|b| b.law.clone()).collect(),
+    };
+    set_hydrostatic_density(&mut ps, &params, origin.0);
+
+    let ext = (wx1 - wx0).max(wz1 - wz0);
+    let margin = 0.5 * ext + 4.0 * f.kernel.support() * params.h;
+    let limit = Bounds {
+        xmin: wx0 - margin,
+        zmin: wz0 - margin,
+        xmax: wx1 + margin,
+        zmax: wz1 + margin,
+    };
+    Built {
+        particles: ps,
+        params,
+        walls,
+        limit,
+        layers,
+        origin,
+        c0,
+        fluid_height: column.height,
+        still_water_level: column.still_water_level,
+        bodies,
+        motion,
+    }
+}
+
+/// Every wall the fluid lattice keeps clear of: the fixed walls, the paddles' faces and the
+/// booms' outlines.
+fn fluid_walls(case: &Case) -> WallSet {
     let mut all_lines = case.wall_lines();
     all_lines.extend(case.geometry.paddles.iter().map(|p| case.paddle_line(p)));
     all_lines.extend(
@@ -85,32 +153,62 @@ pub fn build(case: &Case) -> Built {
             .iter()
             .map(|b| case.boom_of(b).wall_line()),
     );
-    let fluid_walls = WallSet::new(all_lines);
-    let origin = (wx0, wz0);
-    let layers = case
-        .geometry
+    WallSet::new(all_lines)
+}
+
+/// The number of wall layers: `geometry.layers`, else enough to cover the kernel support for
+/// dynamic walls (⌈support·h/Δx⌉) and one for repulsive walls.
+fn layer_count(case: &Case) -> u32 {
+    let f = &case.fluid;
+    case.geometry
         .layers
         .unwrap_or(match case.geometry.boundary {
             BoundaryModel::Dynamic => (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32,
             BoundaryModel::Repulsive => 1,
-        });
-    let fluid = fluid_points(case, &fluid_walls, origin);
-    let (fz_min, fz_max) = fluid
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            (a.0.min(p.1), a.1.max(p.1))
-        });
-    let fluid_height = if fluid.is_empty() {
-        0.0
-    } else {
-        fz_max - fz_min + dx
-    };
+        })
+}
+
+/// The vertical extent of the fluid lattice.
+struct FluidColumn {
+    /// Height of the fluid (m): the depth of the c0 rule (0 without fluid).
+    height: f64,
+    /// The top of the fluid lattice (m): the still-water level (0 without fluid).
+    still_water_level: f64,
+}
+
+impl FluidColumn {
+    fn of(fluid: &[(f64, f64, u8)], dx: f64) -> Self {
+        let (fz_min, fz_max) = fluid
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                (a.0.min(p.1), a.1.max(p.1))
+            });
+        if fluid.is_empty() {
+            FluidColumn {
+                height: 0.0,
+                still_water_level: 0.0,
+            }
+        } else {
+            FluidColumn {
+                height: fz_max - fz_min + dx,
+                still_water_level: fz_max + 0.5 * dx,
+            }
+        }
+    }
+}
+
+/// c0 of phase 0 (m/s): `sound_speed.c0`, else coefficient · max(u_max, √(g d)) with d the
+/// rule's depth (default: the fluid's height).
+fn reference_sound_speed(case: &Case, fluid_height: f64) -> f64 {
+    let s = &case.fluid.sound_speed;
+    let depth = s.depth.unwrap_or(fluid_height);
     let g = case.gravity_magnitude();
-    let depth = f.sound_speed.depth.unwrap_or(fluid_height);
-    let c0 = f
-        .sound_speed
-        .c0
-        .unwrap_or_else(|| f.sound_speed.coefficient * f.sound_speed.u_max.max((g * depth).sqrt()));
+    s.c0.unwrap_or_else(|| s.coefficient * s.u_max.max((g * depth).sqrt()))
+}
+
+/// The solver's parameters of a case whose phase-0 sound speed is `c0`.
+fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
+    let f = &case.fluid;
     let rho_ref = f.phases[0].rho0;
     let phases: Vec<PhaseParams> = f
         .phases
@@ -124,14 +222,9 @@ pub fn build(case: &Case) -> Built {
             }
         })
         .collect();
-    let still_water_level = if fluid.is_empty() {
-        0.0
-    } else {
-        fz_max + 0.5 * dx
-    };
-    let params = Params {
-        dx,
-        h,
+    Params {
+        dx: f.dx,
+        h: f.h_factor * f.dx,
         gravity: case.gravity,
         phases,
         viscosity: match f.viscosity.model {
@@ -143,8 +236,8 @@ pub fn build(case: &Case) -> Built {
         walls: match case.geometry.boundary {
             BoundaryModel::Dynamic => WallModel::Dynamic,
             BoundaryModel::Repulsive => WallModel::Repulsive {
-                still_water_level,
-                depth: fluid_height,
+                still_water_level: column.still_water_level,
+                depth: column.height,
             },
         },
         cfl: case.time.cfl,
@@ -170,26 +263,12 @@ pub fn build(case: &Case) -> Built {
                 rate: d.rate,
             })
             .collect(),
-    };
-
-    let mut ps = Particles::default();
-    for &(x, z, phase) in &fluid {
-        let rho0 = params.phases[phase as usize].eos.rho0;
-        ps.push(NewParticle {
-            x,
-            z,
-            vx: 0.0,
-            vz: 0.0,
-            rho: rho0,
-            mass: rho0 * dx * dx,
-            phase,
-            kind: Kind::Fluid,
-            flags: 0,
-            body: 0,
-            normal: (0.0, 0.0),
-        });
     }
-    let boundary = |w: &WallParticle, body: u16| NewParticle {
+}
+
+/// A boundary particle of `body` at a wall particle's position, at the reference density.
+fn boundary_particle(w: &WallParticle, body: u16, rho_ref: f64, dx: f64) -> NewParticle {
+    NewParticle {
         x: w.pos.x,
         z: w.pos.y,
         vx: 0.0,
@@ -201,89 +280,77 @@ pub fn build(case: &Case) -> Built {
         flags: if w.free_slip { flags::FREE_SLIP } else { 0 },
         body,
         normal: (w.normal.x, w.normal.y),
-    };
-    for w in walls.particles(dx, layers) {
-        ps.push(boundary(&w, FIXED_BODY));
     }
-    let mut bodies = Vec::new();
-    for (k, paddle) in case.geometry.paddles.iter().enumerate() {
-        let body = (k + 1) as u16;
-        let (z0, _) = case.paddle_extent(paddle);
-        let (law, info) = paddle_law(paddle, case.paddle_depth(paddle), g).unwrap_or_else(|e| {
-            panic!("paddle `{}`: {e} (the case was not validated)", paddle.name)
-        });
-        let mut face = Vec::new();
-        let mut face_normals = Vec::new();
-        for w in WallSet::new(vec![case.paddle_line(paddle)]).particles(dx, layers) {
-            if w.pos.y <= z0 {
-                continue; // the bed's particles are below
-            }
-            if paddle.x - w.pos.x < dx {
-                face.push(ps.len() as u32);
-                face_normals.push((w.normal.x, w.normal.y));
-            }
-            ps.push(boundary(&w, body));
-        }
-        bodies.push(BuiltBody {
-            name: paddle.name.clone(),
-            law: BodyLaw::Piston(law),
-            wave: Some(info),
-            face,
-            face_normals,
-            pivot: (paddle.x, z0),
-            boom: None,
-        });
-    }
-    for spec in &case.geometry.booms {
-        let body = (bodies.len() + 1) as u16;
-        let boom = case.boom_of(spec);
-        let outline = WallSet::new(vec![boom.wall_line()]);
-        let mut face = Vec::new();
-        let mut face_normals = Vec::new();
-        for w in boom.particles(dx, layers) {
-            if outline.query(w.pos).is_some_and(|q| q.distance < dx) {
-                face.push(ps.len() as u32);
-                face_normals.push((w.normal.x, w.normal.y));
-            }
-            ps.push(boundary(&w, body));
-        }
-        bodies.push(BuiltBody {
-            name: spec.name.clone(),
-            law: match spec.motion {
-                BoomMotion::Fixed => BodyLaw::Fixed,
-                BoomMotion::Towed { speed } => BodyLaw::Towed { vx: speed, vz: 0.0 },
-            },
-            wave: None,
-            face,
-            face_normals,
-            pivot: (boom.x, boom.waterline),
-            boom: Some(boom),
-        });
-    }
-    let motion = RigidBodies {
-        laws: bodies.iter().map(|b| b.law.clone()).collect(),
-    };
-    set_hydrostatic_density(&mut ps, &params, origin.0);
+}
 
-    let ext = (wx1 - wx0).max(wz1 - wz0);
-    let margin = 0.5 * ext + 4.0 * f.kernel.support() * h;
-    let limit = Bounds {
-        xmin: wx0 - margin,
-        zmin: wz0 - margin,
-        xmax: wx1 + margin,
-        zmax: wz1 + margin,
-    };
-    Built {
-        particles: ps,
-        params,
-        walls,
-        limit,
-        layers,
-        origin,
-        c0,
-        fluid_height,
-        still_water_level,
-        bodies,
-        motion,
+/// A paddle's particles (pushed onto `ps` as body `body`) and its body record.
+fn paddle_body(
+    case: &Case,
+    paddle: &Paddle,
+    body: u16,
+    layers: u32,
+    ps: &mut Particles,
+) -> BuiltBody {
+    let dx = case.fluid.dx;
+    let rho_ref = case.fluid.phases[0].rho0;
+    let (z0, _) = case.paddle_extent(paddle);
+    let g = case.gravity_magnitude();
+    let (law, info) = paddle_law(paddle, case.paddle_depth(paddle), g)
+        .unwrap_or_else(|e| panic!("paddle `{}`: {e} (the case was not validated)", paddle.name));
+    let mut face = Vec::new();
+    let mut face_normals = Vec::new();
+    for w in WallSet::new(vec![case.paddle_line(paddle)]).particles(dx, layers) {
+        if w.pos.y <= z0 {
+            continue; // the bed's particles are below
+        }
+        if paddle.x - w.pos.x < dx {
+            face.push(ps.len() as u32);
+            face_normals.push((w.normal.x, w.normal.y));
+        }
+        ps.push(boundary_particle(&w, body, rho_ref, dx));
+    }
+    BuiltBody {
+        name: paddle.name.clone(),
+        law: BodyLaw::Piston(law),
+        wave: Some(info),
+        face,
+        face_normals,
+        pivot: (paddle.x, z0),
+        boom: None,
+    }
+}
+
+/// A boom's particles (pushed onto `ps` as body `body`) and its body record.
+fn boom_body(
+    case: &Case,
+    spec: &BoomSpec,
+    body: u16,
+    layers: u32,
+    ps: &mut Particles,
+) -> BuiltBody {
+    let dx = case.fluid.dx;
+    let rho_ref = case.fluid.phases[0].rho0;
+    let boom = case.boom_of(spec);
+    let outline = WallSet::new(vec![boom.wall_line()]);
+    let mut face = Vec::new();
+    let mut face_normals = Vec::new();
+    for w in boom.particles(dx, layers) {
+        if outline.query(w.pos).is_some_and(|q| q.distance < dx) {
+            face.push(ps.len() as u32);
+            face_normals.push((w.normal.x, w.normal.y));
+        }
+        ps.push(boundary_particle(&w, body, rho_ref, dx));
+    }
+    BuiltBody {
+        name: spec.name.clone(),
+        law: match spec.motion {
+            BoomMotion::Fixed => BodyLaw::Fixed,
+            BoomMotion::Towed { speed } => BodyLaw::Towed { vx: speed, vz: 0.0 },
+        },
+        wave: None,
+        face,
+        face_normals,
+        pivot: (boom.x, boom.waterline),
+        boom: Some(boom),
     }
 }

@@ -4,10 +4,10 @@
 //! order). A checkpoint records the case it belongs to; restarting with a different case is
 //! refused, except for `time.end`, which may be extended.
 
+use crate::error::{io_at, Result, SimError};
 use crate::output::atomic::write_atomic_bytes;
 use crate::output::csv::CsvTable;
 use crate::recorders::RecorderState;
-use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use sph_case::Case;
 use sph_physics::{Kind, Particles};
@@ -59,12 +59,13 @@ struct Header {
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
 type StoredTable = (Vec<String>, Vec<Vec<Option<f64>>>);
 
-fn case_key(case: &Case) -> Result<serde_json::Value> {
-    let mut v = serde_json::to_value(case)?;
+fn case_key(case: &Case) -> serde_json::Value {
+    // a case is plain data: serialising it cannot fail
+    let mut v = serde_json::to_value(case).unwrap_or_default();
     if let Some(t) = v.get_mut("time").and_then(|t| t.as_object_mut()) {
         t.remove("end");
     }
-    Ok(v)
+    v
 }
 
 fn f64s(out: &mut Vec<u8>, v: &[f64]) {
@@ -77,7 +78,7 @@ fn f64s(out: &mut Vec<u8>, v: &[f64]) {
 pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
     let ps = &c.particles;
     let header = Header {
-        case: case_key(case)?,
+        case: case_key(case),
         n: ps.len(),
         time: c.time,
         steps: c.steps,
@@ -99,7 +100,10 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
             })
             .collect(),
     };
-    let hj = serde_json::to_vec(&header)?;
+    let hj = serde_json::to_vec(&header).map_err(|source| SimError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut out = Vec::with_capacity(hj.len() + ps.len() * 100 + 64);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(hj.len() as u64).to_le_bytes());
@@ -118,26 +122,34 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
     for i in &ps.id {
         out.extend_from_slice(&i.to_le_bytes());
     }
-    write_atomic_bytes(path, &out).with_context(|| format!("writing {}", path.display()))
+    write_atomic_bytes(path, &out).map_err(io_at("writing", path))
 }
 
 struct Reader<'a> {
     b: &'a [u8],
     at: usize,
+    path: &'a Path,
 }
 
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8]> {
-        if self.at + n > self.b.len() {
-            bail!("checkpoint truncated");
+        if n > self.b.len() - self.at {
+            return Err(refused(self.path, "truncated"));
         }
         let s = &self.b[self.at..self.at + n];
         self.at += n;
         Ok(s)
     }
+    /// `n` items of `size` bytes.
+    fn items(&mut self, n: usize, size: usize) -> Result<&[u8]> {
+        let bytes = n
+            .checked_mul(size)
+            .ok_or_else(|| refused(self.path, "truncated"))?;
+        self.take(bytes)
+    }
     fn f64s(&mut self, n: usize) -> Result<Vec<f64>> {
         Ok(self
-            .take(8 * n)?
+            .items(n, 8)?
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
             .collect())
@@ -146,19 +158,23 @@ impl Reader<'_> {
 
 /// Reads a checkpoint written for `case`.
 pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
-    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-    let mut r = Reader { b: &bytes, at: 0 };
+    let bytes = std::fs::read(path).map_err(io_at("reading", path))?;
+    let mut r = Reader {
+        b: &bytes,
+        at: 0,
+        path,
+    };
     if r.take(MAGIC.len())? != MAGIC {
-        bail!("{} is not a boomsph checkpoint", path.display());
+        return Err(refused(path, "not a boomsph checkpoint (of this version)"));
     }
     let hl = u64::from_le_bytes(r.take(8)?.try_into().unwrap()) as usize;
     let header: Header = serde_json::from_slice(r.take(hl)?)
-        .with_context(|| format!("{}: bad checkpoint header", path.display()))?;
-    if header.case != case_key(case)? {
-        bail!(
-            "{} was written for a different case (only time.end may change on restart)",
-            path.display()
-        );
+        .map_err(|e| refused(path, &format!("bad checkpoint header: {e}")))?;
+    if header.case != case_key(case) {
+        return Err(refused(
+            path,
+            "written for a different case (only time.end may change on restart)",
+        ));
     }
     let n = header.n;
     let mut ps = Particles::default();
@@ -181,12 +197,12 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
         .collect();
     ps.flags = r.take(n)?.to_vec();
     ps.body = r
-        .take(2 * n)?
+        .items(n, 2)?
         .chunks_exact(2)
         .map(|c| u16::from_le_bytes([c[0], c[1]]))
         .collect();
     ps.id = r
-        .take(4 * n)?
+        .items(n, 4)?
         .chunks_exact(4)
         .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
         .collect();
@@ -210,6 +226,13 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
             .collect(),
         pvd_entries: header.pvd,
     })
+}
+
+fn refused(path: &Path, reason: &str) -> SimError {
+    SimError::Checkpoint {
+        path: path.to_path_buf(),
+        reason: reason.to_string(),
+    }
 }
 
 fn rows_out(rows: &[Vec<f64>]) -> Vec<Vec<Option<f64>>> {

@@ -13,6 +13,7 @@
 
 pub mod build;
 pub mod checkpoint;
+pub mod error;
 pub mod gauges;
 pub mod output;
 pub mod phase_diagnostics;
@@ -21,6 +22,7 @@ pub mod recorders;
 pub mod run;
 
 pub use build::{build, Built};
+pub use error::SimError;
 pub use gauges::GateSeries;
 pub use recorders::{At, Recorder, RecorderState};
 pub use run::{

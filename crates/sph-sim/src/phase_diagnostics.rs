@@ -282,6 +282,87 @@ fn cell_contour(v: &[f64; 4], above: &[bool; 4], p: &[(f64, f64); 4], level: f64
     (dist(ends[0], ends[1]), 0.5 * twice.abs())
 }
 
+/// The Shepard-normalised colour function of one phase, Σ_j V_j χ_j W / Σ_j V_j W, on nodes
+/// of spacing dx/2 covering the phase's box grown by two support radii.
+struct ColourGrid {
+    colour: Vec<f64>,
+    nx: usize,
+    nz: usize,
+    x0: f64,
+    z0: f64,
+    s: f64,
+}
+
+impl ColourGrid {
+    /// The grid over `bbox` (xmin, zmin, xmax, zmax) of the phase, summing over `fluid` in its
+    /// order.
+    fn new<K: Kernel>(
+        kernel: &K,
+        ps: &Particles,
+        fluid: &[usize],
+        phase: u8,
+        dx: f64,
+        bbox: (f64, f64, f64, f64),
+    ) -> Self {
+        let (xmin, zmin, xmax, zmax) = bbox;
+        let rs = kernel.support_radius();
+        let s = 0.5 * dx;
+        let margin = 2.0 * rs;
+        let x0 = xmin - margin;
+        let z0 = zmin - margin;
+        let nx = ((xmax + margin - x0) / s).ceil() as usize + 1;
+        let nz = ((zmax + margin - z0) / s).ceil() as usize + 1;
+        let mut num = vec![0.0; nx * nz];
+        let mut den = vec![0.0; nx * nz];
+        let rs2 = rs * rs;
+        let inv_s = 1.0 / s;
+        for &j in fluid {
+            let (xj, zj) = (ps.x[j], ps.z[j]);
+            // Node index ranges of the support's bounding box, clamped to the grid.
+            let lo_i = ((xj - rs - x0) * inv_s).ceil().max(0.0);
+            let hi_i = ((xj + rs - x0) * inv_s).floor().min((nx - 1) as f64);
+            let lo_k = ((zj - rs - z0) * inv_s).ceil().max(0.0);
+            let hi_k = ((zj + rs - z0) * inv_s).floor().min((nz - 1) as f64);
+            // Also rejects NaN positions (every comparison false).
+            if !(lo_i <= hi_i && lo_k <= hi_k) {
+                continue;
+            }
+            let vol = ps.mass[j] / ps.rho[j];
+            let chi = if ps.phase[j] == phase { 1.0 } else { 0.0 };
+            let (lo_i, hi_i, lo_k, hi_k) =
+                (lo_i as usize, hi_i as usize, lo_k as usize, hi_k as usize);
+            for k in lo_k..=hi_k {
+                let dz = z0 + k as f64 * s - zj;
+                let dz2 = dz * dz;
+                if dz2 >= rs2 {
+                    continue;
+                }
+                let row = nx * k;
+                for i in lo_i..=hi_i {
+                    let ddx = x0 + i as f64 * s - xj;
+                    let r2 = ddx * ddx + dz2;
+                    if r2 < rs2 {
+                        let vw = vol * kernel.w(r2.sqrt());
+                        den[row + i] += vw;
+                        num[row + i] += chi * vw;
+                    }
+                }
+            }
+        }
+        for (c, &d) in num.iter_mut().zip(&den) {
+            *c = if d > 0.0 { *c / d } else { 0.0 };
+        }
+        ColourGrid {
+            colour: num,
+            nx,
+            nz,
+            x0,
+            z0,
+            s,
+        }
+    }
+}
+
 /// Diagnostics of phase `phase` at time `t` (see the module documentation); `dx` is the
 /// initial particle spacing (the colour grid has spacing dx/2) and `kernel` the smoothing
 /// kernel of the colour function.
@@ -348,54 +429,16 @@ pub fn phase_stats<K: Kernel>(
         return st;
     }
 
-    // The colour grid.
-    let rs = kernel.support_radius();
-    let s = 0.5 * dx;
-    let margin = 2.0 * rs;
-    let x0 = xmin - margin;
-    let z0 = zmin - margin;
-    let nx = ((xmax + margin - x0) / s).ceil() as usize + 1;
-    let nz = ((zmax + margin - z0) / s).ceil() as usize + 1;
-    let mut num = vec![0.0; nx * nz];
-    let mut den = vec![0.0; nx * nz];
-    let rs2 = rs * rs;
-    let inv_s = 1.0 / s;
-    for &j in &fluid {
-        let (xj, zj) = (ps.x[j], ps.z[j]);
-        // Node index ranges of the support's bounding box, clamped to the grid.
-        let lo_i = ((xj - rs - x0) * inv_s).ceil().max(0.0);
-        let hi_i = ((xj + rs - x0) * inv_s).floor().min((nx - 1) as f64);
-        let lo_k = ((zj - rs - z0) * inv_s).ceil().max(0.0);
-        let hi_k = ((zj + rs - z0) * inv_s).floor().min((nz - 1) as f64);
-        // Also rejects NaN positions (every comparison false).
-        if !(lo_i <= hi_i && lo_k <= hi_k) {
-            continue;
-        }
-        let vol = ps.mass[j] / ps.rho[j];
-        let chi = if ps.phase[j] == phase { 1.0 } else { 0.0 };
-        let (lo_i, hi_i, lo_k, hi_k) = (lo_i as usize, hi_i as usize, lo_k as usize, hi_k as usize);
-        for k in lo_k..=hi_k {
-            let dz = z0 + k as f64 * s - zj;
-            let dz2 = dz * dz;
-            if dz2 >= rs2 {
-                continue;
-            }
-            let row = nx * k;
-            for i in lo_i..=hi_i {
-                let ddx = x0 + i as f64 * s - xj;
-                let r2 = ddx * ddx + dz2;
-                if r2 < rs2 {
-                    let vw = vol * kernel.w(r2.sqrt());
-                    den[row + i] += vw;
-                    num[row + i] += chi * vw;
-                }
-            }
-        }
-    }
-    for (c, &d) in num.iter_mut().zip(&den) {
-        *c = if d > 0.0 { *c / d } else { 0.0 };
-    }
-    let contour = contour_of_grid(&num, nx, nz, x0, z0, s, 0.5);
+    let grid = ColourGrid::new(kernel, ps, &fluid, phase, dx, (xmin, zmin, xmax, zmax));
+    let contour = contour_of_grid(
+        &grid.colour,
+        grid.nx,
+        grid.nz,
+        grid.x0,
+        grid.z0,
+        grid.s,
+        0.5,
+    );
     st.contour_area = contour.area;
     st.perimeter = contour.perimeter;
     if contour.perimeter > 0.0 {

@@ -6,10 +6,10 @@ use super::checkpoint::{self, Checkpoint};
 use super::gauges::{oil_profile, GateSeries};
 use super::probes::ProbeIndex;
 use super::recorders::{recorders, At, Recorder};
+use crate::error::{io_at, Result, SimError};
 use crate::output::csv::CsvTable;
 use crate::output::summary::{peak_memory_bytes, Summary};
 use crate::output::vtu::{write_vtu, Frame, Pvd};
-use anyhow::{bail, Context, Result};
 use sph_case::Case;
 use sph_kernels::{with_kernel, Kernel};
 use sph_physics::{Particles, Solver};
@@ -129,27 +129,27 @@ impl RunReport {
     pub fn read(dir: &Path) -> Result<RunReport> {
         let summary_path = dir.join("summary.json");
         if !summary_path.exists() {
-            bail!(
-                "{} has no summary.json: the run there did not finish (`sph run --restart --out {}` continues it from its checkpoint)",
-                dir.display(),
-                dir.display()
-            );
+            return Err(SimError::Unfinished {
+                dir: dir.to_path_buf(),
+            });
         }
-        let text = std::fs::read_to_string(&summary_path)
-            .with_context(|| format!("reading {}", summary_path.display()))?;
-        let summary: Summary = serde_json::from_str(&text)
-            .with_context(|| format!("parsing {}", summary_path.display()))?;
+        let text =
+            std::fs::read_to_string(&summary_path).map_err(io_at("reading", &summary_path))?;
+        let summary: Summary = serde_json::from_str(&text).map_err(|source| SimError::Json {
+            path: summary_path.clone(),
+            source,
+        })?;
         let table = |name: &str| -> Result<CsvTable> {
             let path = dir.join(name);
             if path.exists() {
-                CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))
+                CsvTable::read(&path).map_err(io_at("reading", &path))
             } else {
                 Ok(CsvTable::default())
             }
         };
         let mut phases = Vec::new();
         let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-            .with_context(|| format!("reading {}", dir.display()))?
+            .map_err(io_at("reading", dir))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .collect();
         entries.sort();
@@ -160,8 +160,7 @@ impl RunReport {
                 .and_then(|n| n.strip_prefix("phase_"))
                 .and_then(|n| n.strip_suffix(".csv"))
             {
-                let t =
-                    CsvTable::read(&path).with_context(|| format!("reading {}", path.display()))?;
+                let t = CsvTable::read(&path).map_err(io_at("reading", &path))?;
                 phases.push((phase.to_string(), t));
             }
         }
@@ -202,8 +201,7 @@ pub fn run_with_progress(
     });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
-        .build()
-        .context("building the thread pool")?;
+        .build()?;
     pool.install(|| {
         with_kernel!(case.fluid.kernel, K => {
             let mut r = Run::<K>::new(case, opts, threads)?;
@@ -238,7 +236,7 @@ impl<'a, K: Kernel> Run<'a, K> {
     /// Builds the case and, with `--restart` and a checkpoint present, takes up its state.
     fn new(case: &'a Case, opts: &'a RunOptions, threads: usize) -> Result<Self> {
         let out = &opts.out_dir;
-        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        std::fs::create_dir_all(out).map_err(io_at("creating", out))?;
         let built = build(case);
         let end = case.time.end;
         let solver = Solver::new(built.particles.clone(), built.params.clone(), built.limit);
@@ -357,10 +355,7 @@ impl<'a, K: Kernel> Run<'a, K> {
         let t = s.time;
         let ps = &s.particles;
         if ps.x.iter().chain(ps.z.iter()).any(|v| !v.is_finite()) {
-            bail!(
-                "the simulation diverged at t = {t:.6} s (step {}): non-finite positions",
-                s.steps
-            );
+            return Err(SimError::Diverged { t, step: s.steps });
         }
         // one fluid index per sample, shared by the probes and the gauges
         let index = self
@@ -400,7 +395,8 @@ impl<'a, K: Kernel> Run<'a, K> {
         let name = format!("particles_{:05}.vtu", self.sched.vtu_index);
         write_frame(&out.join("vtu").join(&name), &self.solver.particles, t)?;
         self.pvd.push(t, format!("vtu/{name}"));
-        self.pvd.write(&out.join("particles.pvd"))?;
+        let pvd = out.join("particles.pvd");
+        self.pvd.write(&pvd).map_err(io_at("writing", &pvd))?;
         self.sched.vtu_index += 1;
         while self.sched.next_vtu <= t + 1e-12 {
             self.sched.next_vtu += self.sched.vtu_dt;
@@ -411,7 +407,8 @@ impl<'a, K: Kernel> Run<'a, K> {
     /// Every recorder's file that is written.
     fn write_tables(&self) -> Result<()> {
         for r in self.recorders.iter().filter(|r| r.written()) {
-            r.table().write(&self.opts.out_dir.join(r.file()))?;
+            let path = self.opts.out_dir.join(r.file());
+            r.table().write(&path).map_err(io_at("writing", &path))?;
         }
         Ok(())
     }
@@ -446,7 +443,8 @@ impl<'a, K: Kernel> Run<'a, K> {
             bytes_per_particle: s.bytes_per_particle(),
             extra: Default::default(),
         };
-        summary.write(&out.join("summary.json"))?;
+        let path = out.join("summary.json");
+        summary.write(&path).map_err(io_at("writing", &path))?;
         write_oil_profile(out, &s.particles, &self.built)?;
         if self.ckpt_path.exists() {
             // the run finished: its checkpoint is no longer needed
@@ -493,7 +491,8 @@ fn write_oil_profile(out: &Path, ps: &Particles, built: &Built) -> Result<()> {
     for r in &profile {
         table.push(r.to_vec());
     }
-    table.write(&out.join("oil_profile.csv"))?;
+    let path = out.join("oil_profile.csv");
+    table.write(&path).map_err(io_at("writing", &path))?;
     Ok(())
 }
 
@@ -511,5 +510,5 @@ fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
         id: &ps.id,
         body: &ps.body,
     };
-    write_vtu(path, &frame, t).with_context(|| format!("writing {}", path.display()))
+    write_vtu(path, &frame, t).map_err(io_at("writing", path))
 }

@@ -186,7 +186,7 @@ impl Ctx {
         }
         let mut opts = RunOptions::new(self.dir.join("run"));
         opts.threads = self.threads;
-        run_case(case, &opts, &mut |_| {})
+        Ok(run_case(case, &opts, &mut |_| {})?)
     }
 
     /// Path of a reference data file under cases/reference/.

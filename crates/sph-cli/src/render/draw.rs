@@ -63,6 +63,59 @@ pub(super) struct View {
     pub(super) legend: Vec<([u8; 3], String)>,
 }
 
+/// (xmin, xmax, zmin, zmax) of the particles `idx` of `ps`.
+fn bbox_of(ps: &Particles, idx: &[usize]) -> (f64, f64, f64, f64) {
+    idx.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), &i| {
+            (
+                a.min(ps.x[i]),
+                b.max(ps.x[i]),
+                c.min(ps.z[i]),
+                d.max(ps.z[i]),
+            )
+        },
+    )
+}
+
+/// The legend of a frame: its fluid phases (oil too when `with_oil`), then the walls and the
+/// moving bodies if it has them.
+fn legend_of(
+    first: &Particles,
+    finite: &[usize],
+    fluid: &[usize],
+    with_oil: bool,
+) -> Vec<([u8; 3], String)> {
+    let mut legend = Vec::new();
+    let mut phases: Vec<u8> = fluid.iter().map(|&i| first.phase[i]).collect();
+    phases.sort_unstable();
+    phases.dedup();
+    if with_oil && !phases.contains(&1) {
+        phases.push(1);
+    }
+    for p in phases {
+        legend.push((phase_colour(p), phase_name(p)));
+    }
+    if finite
+        .iter()
+        .any(|&i| first.kind[i] != 0 && first.body[i] == 0)
+    {
+        legend.push((WALL, "wall".to_string()));
+    }
+    if finite
+        .iter()
+        .any(|&i| first.kind[i] != 0 && first.body[i] != 0)
+    {
+        legend.push((MOVING, "moving body".to_string()));
+    }
+    legend
+}
+
 impl View {
     /// The view of `first` (its bounding box plus a margin) at `width` pixels.
     pub(super) fn new(
@@ -79,25 +132,7 @@ impl View {
             !finite.is_empty(),
             "the first frame has no particle to draw"
         );
-        let bbox = |idx: &mut dyn Iterator<Item = usize>| {
-            idx.fold(
-                (
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                ),
-                |(a, b, c, d), i| {
-                    (
-                        a.min(first.x[i]),
-                        b.max(first.x[i]),
-                        c.min(first.z[i]),
-                        d.max(first.z[i]),
-                    )
-                },
-            )
-        };
-        let (xa, xb, za, zb) = bbox(&mut finite.iter().copied());
+        let (xa, xb, za, zb) = bbox_of(first, &finite);
         let fluid: Vec<usize> = finite
             .iter()
             .copied()
@@ -125,29 +160,7 @@ impl View {
         // still looks like a continuum rather than a sieve.
         let side = (SIZE * dx * scale).max(1.0);
 
-        let mut legend = Vec::new();
-        let mut phases: Vec<u8> = fluid.iter().map(|&i| first.phase[i]).collect();
-        phases.sort_unstable();
-        phases.dedup();
-        if with_oil && !phases.contains(&1) {
-            phases.push(1);
-        }
-        for p in phases {
-            legend.push((phase_colour(p), phase_name(p)));
-        }
-        if finite
-            .iter()
-            .any(|&i| first.kind[i] != 0 && first.body[i] == 0)
-        {
-            legend.push((WALL, "wall".to_string()));
-        }
-        if finite
-            .iter()
-            .any(|&i| first.kind[i] != 0 && first.body[i] != 0)
-        {
-            legend.push((MOVING, "moving body".to_string()));
-        }
-
+        let legend = legend_of(first, &finite, &fluid, with_oil);
         Ok(View {
             width,
             height: header + area_h as u32,
@@ -239,16 +252,9 @@ pub(super) fn spacing(p: &Particles, sample: &[usize]) -> f64 {
     *median
 }
 
-/// Draws one frame into an RGB buffer of `view.size()` (row-major, 3 bytes a pixel, top row
-/// first): white background, the particles, then the header text and legend.
-pub(super) fn draw_frame(p: &Particles, view: &View, header: &Header) -> Result<Vec<u8>> {
+/// The particles as squares, layer by layer, clipped to the area below the header.
+fn draw_particles(buf: &mut [u8], p: &Particles, view: &View) {
     let (w, h) = view.size();
-    let mut buf = vec![0u8; 3 * w as usize * h as usize];
-    for px in buf.chunks_exact_mut(3) {
-        px.copy_from_slice(&BACKGROUND);
-    }
-
-    // Particles, layer by layer, clipped to the area below the header.
     let half = 0.5 * view.side;
     let (xmax, ymin, ymax) = (i64::from(w), i64::from(view.header), i64::from(h));
     for layer in 0..4 {
@@ -267,9 +273,21 @@ pub(super) fn draw_frame(p: &Particles, view: &View, header: &Header) -> Result<
             if x_lo >= x_hi || y_lo >= y_hi {
                 continue;
             }
-            fill_rect(&mut buf, w, (x_lo, y_lo, x_hi, y_hi), p.colour(i));
+            fill_rect(buf, w, (x_lo, y_lo, x_hi, y_hi), p.colour(i));
         }
     }
+}
+
+/// Draws one frame into an RGB buffer of `view.size()` (row-major, 3 bytes a pixel, top row
+/// first): white background, the particles, then the header text and legend.
+pub(super) fn draw_frame(p: &Particles, view: &View, header: &Header) -> Result<Vec<u8>> {
+    let (w, h) = view.size();
+    let mut buf = vec![0u8; 3 * w as usize * h as usize];
+    for px in buf.chunks_exact_mut(3) {
+        px.copy_from_slice(&BACKGROUND);
+    }
+
+    draw_particles(&mut buf, p, view);
 
     // A thin rule under the header band.
     let rule = i64::from(view.header) - 1;
@@ -365,6 +383,7 @@ pub(super) fn write_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<(
             .and_then(|()| backend.present())
             .map_err(|e| anyhow!("encoding PNG: {e}"))
     })
+    .with_context(|| format!("writing {}", path.display()))
 }
 
 /// An animated GIF being written to a temporary file, renamed into place by

@@ -106,28 +106,7 @@ pub struct RenderReport {
 /// when absent); if `oil.csv` exists but cannot be read; for invalid options; and for any
 /// drawing or I/O error. Each message names the file concerned.
 pub fn render(out_dir: &Path, opts: &RenderOptions) -> Result<RenderReport> {
-    ensure!(
-        (WIDTH_RANGE.0..=WIDTH_RANGE.1).contains(&opts.width),
-        "render width {} px is outside {}..={} px",
-        opts.width,
-        WIDTH_RANGE.0,
-        WIDTH_RANGE.1
-    );
-    ensure!(opts.every >= 1, "render --every must be at least 1");
-    register_fonts()?;
-
-    let pvd_path = out_dir.join("particles.pvd");
-    if !pvd_path.is_file() {
-        bail!(
-            "{} not found: {} holds no particle output to render (was the run made with --no-vtu?)",
-            pvd_path.display(),
-            out_dir.display()
-        );
-    }
-    let entries = read_pvd(&pvd_path)?;
-    ensure!(!entries.is_empty(), "{} lists no frame", pvd_path.display());
-    let frames: Vec<(f64, PathBuf)> = entries.into_iter().step_by(opts.every).collect();
-
+    let frames = frames_to_draw(out_dir, opts)?;
     let case = case_name(out_dir);
     let oil = OilShare::read(&out_dir.join("oil.csv"))?;
     let first = read_particles(&frames[0].1)?;
@@ -192,6 +171,34 @@ pub fn render(out_dir: &Path, opts: &RenderOptions) -> Result<RenderReport> {
         gif,
         size: view.size(),
     })
+}
+
+/// The frames `render` draws: every `opts.every`-th entry of `particles.pvd` (time, VTU path),
+/// after checking the options.
+fn frames_to_draw(out_dir: &Path, opts: &RenderOptions) -> Result<Vec<(f64, PathBuf)>> {
+    ensure!(
+        (WIDTH_RANGE.0..=WIDTH_RANGE.1).contains(&opts.width),
+        "render width {} px is outside {}..={} px",
+        opts.width,
+        WIDTH_RANGE.0,
+        WIDTH_RANGE.1
+    );
+    ensure!(opts.every >= 1, "render --every must be at least 1");
+    register_fonts()?;
+
+    let pvd_path = out_dir.join("particles.pvd");
+    if !pvd_path.is_file() {
+        bail!(
+            "{} not found: {} holds no particle output to render (was the run made with --no-vtu?)",
+            pvd_path.display(),
+            out_dir.display()
+        );
+    }
+    let entries = read_pvd(&pvd_path)?;
+    ensure!(!entries.is_empty(), "{} lists no frame", pvd_path.display());
+    let frames: Vec<(f64, PathBuf)> = entries.into_iter().step_by(opts.every).collect();
+
+    Ok(frames)
 }
 
 /// The colour of fluid phase `phase`.

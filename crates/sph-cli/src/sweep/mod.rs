@@ -214,27 +214,8 @@ pub fn sweep(
         return Err(SweepError::Arguments("--threads must be at least 1".into()));
     }
     let points = spec.points();
-    let cases: Vec<Result<Case, String>> = points
-        .iter()
-        .map(|p| load_case(&opts.case, &p.sets).map_err(|e| e.to_string()))
-        .collect();
+    let cases = load_points(&opts.case, &points)?;
     let n_ok = cases.iter().filter(|c| c.is_ok()).count();
-    if n_ok == 0 {
-        let mut errors: Vec<String> = Vec::new();
-        for (p, c) in points.iter().zip(&cases) {
-            if let Err(e) = c {
-                if points.len() == 1 {
-                    errors.push(e.clone());
-                } else if !errors.iter().any(|x| x.ends_with(e.as_str())) {
-                    errors.push(format!("run {}: {e}", p.label));
-                }
-            }
-        }
-        return Err(SweepError::Arguments(format!(
-            "no run of the sweep has a valid case:\n{}",
-            errors.join("\n")
-        )));
-    }
     let case_name = cases
         .iter()
         .find_map(|c| c.as_ref().ok())
@@ -261,8 +242,65 @@ pub fn sweep(
         }
     }
 
+    let runs = run_points(&points, &cases, &out, jobs, threads_per_run, opts, progress);
+    let mut report = SweepReport {
+        case_name,
+        out_dir: out,
+        dimensions: spec.dimensions.clone(),
+        runs,
+        jobs,
+        threads_per_run,
+        table: String::new(),
+        plotted: false,
+    };
+    report.table = markdown_table(&report);
+    write_outputs(&mut report, &spec, &opts.case)?;
+    Ok(report)
+}
+
+/// The case of every point of the sweep (an invalid one as its error message); an error
+/// when no point's case is valid.
+fn load_points(
+    case: &Path,
+    points: &[SweepPoint],
+) -> Result<Vec<Result<Case, String>>, SweepError> {
+    let cases: Vec<Result<Case, String>> = points
+        .iter()
+        .map(|p| load_case(case, &p.sets).map_err(|e| e.to_string()))
+        .collect();
+    if cases.iter().any(|c| c.is_ok()) {
+        return Ok(cases);
+    }
+    let mut errors: Vec<String> = Vec::new();
+    for (p, c) in points.iter().zip(&cases) {
+        if let Err(e) = c {
+            if points.len() == 1 {
+                errors.push(e.clone());
+            } else if !errors.iter().any(|x| x.ends_with(e.as_str())) {
+                errors.push(format!("run {}: {e}", p.label));
+            }
+        }
+    }
+    Err(SweepError::Arguments(format!(
+        "no run of the sweep has a valid case:\n{}",
+        errors.join("\n")
+    )))
+}
+
+/// Runs the valid points `jobs` at a time; the runs in the order of `points`, an invalid case
+/// as a failed run.
+fn run_points(
+    points: &[SweepPoint],
+    cases: &[Result<Case, String>],
+    out: &Path,
+    jobs: usize,
+    threads_per_run: usize,
+    opts: &SweepOptions,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Vec<SweepRun> {
+    let n = points.len();
     let results: Mutex<Vec<Option<SweepRun>>> = Mutex::new(vec![None; n]);
-    for (k, (p, c)) in points.iter().zip(&cases).enumerate() {
+    for (k, (p, c)) in points.iter().zip(cases).enumerate() {
         if let Err(e) = c {
             results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(SweepRun {
                 label: p.label.clone(),
@@ -286,15 +324,15 @@ pub fn sweep(
             p.label
         );
         progress(&format!("{tag}: started"));
-        let r = run_one(case, p, &out, threads_per_run, opts.write_vtu);
+        let r = run_one(case, p, out, threads_per_run, opts.write_vtu);
         progress(&format!("{tag}: {}", describe_end(&r)));
         results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(r);
     });
-    let runs: Vec<SweepRun> = results
+    results
         .into_inner()
         .unwrap_or_else(|e| e.into_inner())
         .into_iter()
-        .zip(&points)
+        .zip(points)
         .map(|(r, p)| {
             r.unwrap_or_else(|| SweepRun {
                 label: p.label.clone(),
@@ -304,21 +342,7 @@ pub fn sweep(
                 wall_time_s: 0.0,
             })
         })
-        .collect();
-
-    let mut report = SweepReport {
-        case_name,
-        out_dir: out,
-        dimensions: spec.dimensions.clone(),
-        runs,
-        jobs,
-        threads_per_run,
-        table: String::new(),
-        plotted: false,
-    };
-    report.table = markdown_table(&report);
-    write_outputs(&mut report, &spec, &opts.case)?;
-    Ok(report)
+        .collect()
 }
 
 /// Runs one valid case into `<out>/<label>/`, catching errors and panics.

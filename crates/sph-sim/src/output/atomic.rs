@@ -120,8 +120,8 @@ fn sync_dir(dir: &Path) {
 ///
 /// # Errors
 ///
-/// A `path` without a file name.
-pub fn temp_path_beside(path: &Path, ext: &str) -> anyhow::Result<PathBuf> {
+/// A `path` without a file name (`InvalidInput`).
+pub fn temp_path_beside(path: &Path, ext: &str) -> io::Result<PathBuf> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -129,7 +129,12 @@ pub fn temp_path_beside(path: &Path, ext: &str) -> anyhow::Result<PathBuf> {
     };
     let name = path
         .file_name()
-        .ok_or_else(|| anyhow::anyhow!("{} has no file name", path.display()))?
+        .ok_or_else(|| {
+            io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{} has no file name", path.display()),
+            )
+        })?
         .to_string_lossy()
         .into_owned();
     Ok(dir.join(format!(
@@ -143,14 +148,17 @@ pub fn temp_path_beside(path: &Path, ext: &str) -> anyhow::Result<PathBuf> {
 ///
 /// # Errors
 ///
-/// Any I/O error from the sync or the rename, with both paths named.
-pub fn sync_and_rename(tmp: &Path, path: &Path) -> anyhow::Result<()> {
-    use anyhow::Context;
+/// Any I/O error from the sync or the rename, with both paths named in its message.
+pub fn sync_and_rename(tmp: &Path, path: &Path) -> io::Result<()> {
+    let named = |what: String| move |e: io::Error| io::Error::new(e.kind(), format!("{what}: {e}"));
     File::open(tmp)
         .and_then(|f| f.sync_all())
-        .with_context(|| format!("syncing {}", tmp.display()))?;
-    fs::rename(tmp, path)
-        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+        .map_err(named(format!("syncing {}", tmp.display())))?;
+    fs::rename(tmp, path).map_err(named(format!(
+        "renaming {} to {}",
+        tmp.display(),
+        path.display()
+    )))
 }
 
 /// Writes `path` atomically: `write` fills a temporary file from [`temp_path_beside`], which is
@@ -159,19 +167,19 @@ pub fn sync_and_rename(tmp: &Path, path: &Path) -> anyhow::Result<()> {
 ///
 /// # Errors
 ///
-/// A `path` without a file name, or any error of `write`, the sync or the rename.
-pub fn write_atomic_via(
+/// A `path` without a file name, or any error of `write`, the sync or the rename (the caller
+/// names `path` in its report).
+pub fn write_atomic_via<E: From<io::Error>>(
     path: &Path,
     ext: &str,
-    write: impl FnOnce(&Path) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    use anyhow::Context;
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
     let tmp = temp_path_beside(path, ext)?;
-    let result = write(&tmp).and_then(|()| sync_and_rename(&tmp, path));
+    let result = write(&tmp).and_then(|()| Ok(sync_and_rename(&tmp, path)?));
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
-    result.with_context(|| format!("writing {}", path.display()))
+    result
 }
 
 #[doc(hidden)]
