@@ -98,7 +98,12 @@ fn dam_break(ddt: DensityDiffusion, slip: bool) -> Solver<WendlandC2> {
     let (nx, nz) = (60, 40);
     for i in 0..25 {
         for k in 0..30 {
-            ps.push(fluid((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX, 1000.0, 0));
+            ps.push(fluid(
+                (i as f64 + 0.5) * DX,
+                (k as f64 + 0.5) * DX,
+                1000.0,
+                0,
+            ));
         }
     }
     box_walls(&mut ps, nx, nz, 3, 1000.0, slip);
@@ -142,7 +147,14 @@ fn two_phase(repulsive: bool) -> Solver<WendlandC2> {
     } else {
         WallModel::Dynamic
     };
-    box_walls(&mut ps, nx, nz, if repulsive { 0 } else { 3 }, 1000.0, false);
+    box_walls(
+        &mut ps,
+        nx,
+        nz,
+        if repulsive { 0 } else { 3 },
+        1000.0,
+        false,
+    );
     let params = Params {
         dx: DX,
         h: 1.3 * DX,
@@ -190,11 +202,14 @@ fn dump<K: Kernel>(s: &Solver<K>, path: &std::path::Path) {
     }
 }
 
+/// A case's name and builder.
+type Builder = Box<dyn Fn() -> Solver<WendlandC2>>;
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let steps: u64 = args.get(1).map_or(300, |s| s.parse().unwrap());
     let out = args.get(2).map(std::path::PathBuf::from);
-    let cases: Vec<(&str, Box<dyn Fn() -> Solver<WendlandC2>>)> = vec![
+    let cases: Vec<(&str, Builder)> = vec![
         (
             "dam_fourtakas",
             Box::new(|| dam_break(DensityDiffusion::Fourtakas { delta: 0.1 }, false)),

@@ -35,3 +35,6 @@ pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};
 pub use tait::Tait;
+
+#[cfg(test)]
+mod tests;

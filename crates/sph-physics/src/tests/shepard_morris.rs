@@ -1,0 +1,101 @@
+//! The Shepard filter on an irregular two-phase set, and the Morris curvature of a disc.
+
+use super::*;
+use crate::morris2000::{surface_tension, Csf};
+use crate::shepard::shepard_filter;
+use sph_kernels::Kernel;
+use sph_neighbours::CellList;
+
+/// Sorts `ps` into a fresh cell list (reach 2, as the solver's).
+fn sorted(ps: &mut Particles, kernel: &WendlandC2) -> CellList {
+    let b = Bounds::of_points(&ps.x, &ps.z, 0.0);
+    let mut cells = CellList::with_reach(b, kernel.support_radius(), 2);
+    let order = cells.sort(&ps.x, &ps.z, &ps.id).to_vec();
+    ps.permute(&order, false);
+    cells
+}
+
+#[test]
+fn shepard_reproduces_a_constant_per_phase_on_an_irregular_set() {
+    // Two phases of constant but different densities, interleaved on a jittered lattice with
+    // varied masses, and boundary particles of yet another density below: each fluid
+    // particle keeps its own phase's density (no mixing with the other phase or the walls).
+    let mut seed = 11u64;
+    let mut ps = Particles::default();
+    for i in 0..20 {
+        for k in 0..20 {
+            let x = (i as f64 + 0.3 * noise(&mut seed)) * DX;
+            let z = (k as f64 + 0.3 * noise(&mut seed)) * DX;
+            let ph = u8::from(noise(&mut seed) > 0.0);
+            let rho = [1000.0, 850.0][ph as usize];
+            let mut q = fluid(x, z, (0.0, 0.0), rho, ph);
+            q.mass *= 1.0 + 0.3 * noise(&mut seed);
+            ps.push(q);
+        }
+    }
+    for i in 0..20 {
+        ps.push(wall(i as f64 * DX, -DX, 1200.0));
+    }
+    let kernel = WendlandC2::new(1.3 * DX);
+    let cells = sorted(&mut ps, &kernel);
+    shepard_filter(&kernel, &mut ps, &cells);
+    for i in 0..ps.len() {
+        let expect = match (ps.kind[i], ps.phase[i]) {
+            (Kind::Boundary, _) => 1200.0,
+            (Kind::Fluid, 0) => 1000.0,
+            _ => 850.0,
+        };
+        assert!(
+            (ps.rho[i] - expect).abs() < 1e-12 * expect,
+            "{} vs {expect}",
+            ps.rho[i]
+        );
+    }
+}
+
+/// (plain mean, |n|-weighted mean, count) of κR over the interface band of a disc of phase 1,
+/// radius `r0`, inside phase 0 on a square lattice.
+fn disc_curvature(r0: f64) -> (f64, f64, usize) {
+    let mut ps = Particles::default();
+    for i in -25..=25 {
+        for k in -25..=25 {
+            let (x, z) = (i as f64 * DX + 0.5 * DX, k as f64 * DX + 0.5 * DX);
+            let ph = u8::from(x.hypot(z) < r0);
+            ps.push(fluid(x, z, (0.0, 0.0), [1000.0, 800.0][ph as usize], ph));
+        }
+    }
+    let kernel = WendlandC2::new(1.3 * DX);
+    let cells = sorted(&mut ps, &kernel);
+    let mut csf = Csf::default();
+    surface_tension(&kernel, 0.1, &ps, &cells, &mut csf);
+    let (mut sum, mut wsum, mut wk, mut count) = (0.0, 0.0, 0.0, 0);
+    for i in 0..ps.len() {
+        let k = csf.curvature[i];
+        if (ps.x[i].hypot(ps.z[i]) - r0).abs() < 1.5 * DX && k != 0.0 {
+            let w = csf.normal[i][0].hypot(csf.normal[i][1]);
+            sum += k * r0;
+            wsum += w;
+            wk += w * k * r0;
+            count += 1;
+        }
+    }
+    (sum / count as f64, wk / wsum, count)
+}
+
+#[test]
+fn morris_curvature_of_a_disc_is_one_over_r() {
+    // A disc of phase 1 inside phase 0 on a square lattice, R = 8 and 12 Δx. In the interface
+    // band (particles with a normal, N_i = 1, within 1.5 Δx of the circle) the mean κ and the
+    // |n_i|-weighted mean κ (the weight with which κ enters the force (18)) are 1/R within
+    // 10 %. Single values scatter widely on a lattice (κR from about −2.5 to 4 at R = 12 Δx:
+    // the raw-colour normals of a staircase), so they are not asserted one by one.
+    for r0 in [8.0 * DX, 12.0 * DX] {
+        let (mean, weighted, count) = disc_curvature(r0);
+        assert!(count > 50, "{count} band particles");
+        assert!((mean - 1.0).abs() < 0.10, "R = {r0}: mean κR = {mean}");
+        assert!(
+            (weighted - 1.0).abs() < 0.10,
+            "R = {r0}: weighted κR = {weighted}"
+        );
+    }
+}
