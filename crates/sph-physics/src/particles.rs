@@ -22,63 +22,220 @@ pub mod flags {
 /// Body index of boundary particles that never move ([`Particles::body`]).
 pub const FIXED_BODY: u16 = 0;
 
-/// All particles, fluid and boundary, one array per field. After every neighbour sort the
-/// arrays are in cell order; `id` keeps each particle's identity (0..n, unique).
-#[derive(Clone, Debug, Default)]
-pub struct Particles {
-    /// Position x (m).
-    pub x: Vec<f64>,
-    /// Position z (m), vertical, up.
-    pub z: Vec<f64>,
-    /// Velocity x (m/s).
-    pub vx: Vec<f64>,
-    /// Velocity z (m/s).
-    pub vz: Vec<f64>,
-    /// Density (kg/m³).
-    pub rho: Vec<f64>,
-    /// Pressure (Pa), from the equation of state.
-    pub p: Vec<f64>,
-    /// Mass per unit depth (kg/m).
-    pub mass: Vec<f64>,
-    /// Phase index into the case's phase list (boundary particles: 0, the water phase).
-    pub phase: Vec<u8>,
-    /// Fluid or boundary.
-    pub kind: Vec<Kind>,
-    /// Bits of [`flags`].
-    pub flags: Vec<u8>,
-    /// Rigid body that moves a boundary particle ([`FIXED_BODY`] for fixed walls; fluid: 0).
-    pub body: Vec<u16>,
-    /// Reference position x of a boundary particle in its body's frame (m). Indexed by
-    /// particle id, not by position: it is not permuted by the sort.
-    pub x0: Vec<f64>,
-    /// Reference position z (m), indexed by id.
-    pub z0: Vec<f64>,
-    /// Wall normal x at a boundary particle (into the fluid), for repulsive walls; indexed by
-    /// id.
-    pub nx: Vec<f64>,
-    /// Wall normal z, indexed by id.
-    pub nz: Vec<f64>,
-    /// Stable identity 0..n.
-    pub id: Vec<u32>,
-    /// Integrator state at the start of the step (x, z, vx, vz, rho).
-    pub(crate) saved: [Vec<f64>; 5],
-    /// Reused buffers of [`Particles::permute`] (no allocation, no page faults per sort).
-    spare: Spare,
+/// Declares every per-particle array once: the [`Particles`] fields, [`Particles::push`]
+/// (each array's value for a new particle), [`Particles::permute`] (the arrays indexed by
+/// position are reordered, those indexed by id are not), [`Particles::heap_bytes`], the sort's
+/// spare buffers, [`Particles::ARRAYS`] and [`Particles::for_each_array`] /
+/// [`Particles::for_each_array_mut`]. A new array is one line in the invocation below.
+macro_rules! particle_arrays {
+    (
+        by_position { $( $(#[doc = $pdoc:literal])* $p:ident : $pt:ty = |$pq:ident, $pid:ident| $pinit:expr, )* }
+        by_id { $( $(#[doc = $ddoc:literal])* $d:ident : $dt:ty = |$dq:ident| $dinit:expr, )* }
+    ) => {
+        /// All particles, fluid and boundary, one array per field. After every neighbour sort
+        /// the arrays are in cell order; `id` keeps each particle's identity (0..n, unique).
+        /// The arrays are declared once (see [`Particles::ARRAYS`] for the list).
+        #[derive(Clone, Debug, Default)]
+        pub struct Particles {
+            $( $(#[doc = $pdoc])* pub $p: Vec<$pt>, )*
+            $( $(#[doc = $ddoc])* pub $d: Vec<$dt>, )*
+            /// Integrator state at the start of the step (x, z, vx, vz, rho).
+            pub(crate) saved: [Vec<f64>; 5],
+            /// Reused buffers of [`Particles::permute`] (no allocation, no page faults per
+            /// sort).
+            spare: Spare,
+        }
+
+        /// One spare buffer per permuted array.
+        #[derive(Clone, Debug, Default)]
+        struct Spare {
+            $( $p: Vec<$pt>, )*
+            saved: [Vec<f64>; 5],
+        }
+
+        impl Particles {
+            /// Every per-particle array, by field name, in declaration order.
+            pub const ARRAYS: &'static [ArrayInfo] = &[
+                $( ArrayInfo { name: stringify!($p), indexing: Indexing::Position }, )*
+                $( ArrayInfo { name: stringify!($d), indexing: Indexing::Id }, )*
+            ];
+
+            /// Appends a particle; its id is its index at insertion; pressure is set later by
+            /// the EOS.
+            pub fn push(&mut self, q: NewParticle) {
+                let id = self.x.len() as u32;
+                $( { let $pq = &q; let $pid = id; self.$p.push($pinit); } )*
+                $( { let $dq = &q; self.$d.push($dinit); } )*
+            }
+
+            /// Rearranges every per-position array by `order` (`new[k] = old[order[k]]`), the
+            /// arrays in parallel; the integrator's saved state too if `with_saved` (it is
+            /// stale at the start of a step, where it is about to be overwritten).
+            pub fn permute(&mut self, order: &[u32], with_saved: bool) {
+                use rayon::prelude::*;
+                let Particles { $( $p, )* saved, spare, .. } = self;
+                let mut jobs: Vec<Box<dyn PermuteJob + '_>> = vec![
+                    $( Box::new((&mut *$p, &mut spare.$p)), )*
+                ];
+                if with_saved {
+                    for (v, sp) in saved.iter_mut().zip(spare.saved.iter_mut()) {
+                        jobs.push(Box::new((v, sp)));
+                    }
+                }
+                jobs.into_par_iter().for_each(|mut j| j.run(order));
+            }
+
+            /// Heap bytes held by the particle arrays, the integrator's saved state and the
+            /// sort's spare buffers.
+            pub fn heap_bytes(&self) -> usize {
+                let mut n = 0;
+                $( n += bytes(&self.$p) + bytes(&self.spare.$p); )*
+                $( n += bytes(&self.$d); )*
+                n + self.saved.iter().chain(&self.spare.saved).map(bytes).sum::<usize>()
+            }
+
+            /// Calls `f(name, indexing, array)` for every per-particle array, in the order of
+            /// [`Particles::ARRAYS`]: the hook for writers of checkpoints and VTU files, which
+            /// then need no list of their own.
+            pub fn for_each_array<F: FnMut(&'static str, Indexing, Array<'_>)>(&self, mut f: F) {
+                $( f(stringify!($p), Indexing::Position, (&self.$p[..]).into()); )*
+                $( f(stringify!($d), Indexing::Id, (&self.$d[..]).into()); )*
+            }
+
+            /// [`Particles::for_each_array`] with mutable arrays (for readers of checkpoints:
+            /// resize or overwrite each array by name).
+            pub fn for_each_array_mut<F: FnMut(&'static str, Indexing, ArrayMut<'_>)>(
+                &mut self,
+                mut f: F,
+            ) {
+                $( f(stringify!($p), Indexing::Position, (&mut self.$p).into()); )*
+                $( f(stringify!($d), Indexing::Id, (&mut self.$d).into()); )*
+            }
+        }
+    };
 }
 
-#[derive(Clone, Debug, Default)]
-struct Spare {
-    f: [Vec<f64>; 12],
-    b: [Vec<u8>; 2],
-    k: Vec<Kind>,
-    u: Vec<u16>,
-    i: Vec<u32>,
-}
-
-fn permute_with<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32], spare: &mut Vec<T>) {
-    if v.len() == order.len() {
-        apply_permutation(v, order, spare);
+particle_arrays! {
+    by_position {
+        /// Position x (m).
+        x: f64 = |q, _id| q.x,
+        /// Position z (m), vertical, up.
+        z: f64 = |q, _id| q.z,
+        /// Velocity x (m/s).
+        vx: f64 = |q, _id| q.vx,
+        /// Velocity z (m/s).
+        vz: f64 = |q, _id| q.vz,
+        /// Density (kg/m³).
+        rho: f64 = |q, _id| q.rho,
+        /// Pressure (Pa), from the equation of state.
+        p: f64 = |_q, _id| 0.0,
+        /// Mass per unit depth (kg/m).
+        mass: f64 = |q, _id| q.mass,
+        /// Phase index into the case's phase list (boundary particles: 0, the water phase).
+        phase: u8 = |q, _id| q.phase,
+        /// Fluid or boundary.
+        kind: Kind = |q, _id| q.kind,
+        /// Bits of [`flags`].
+        flags: u8 = |q, _id| q.flags,
+        /// Rigid body that moves a boundary particle ([`FIXED_BODY`] for fixed walls; fluid: 0).
+        body: u16 = |q, _id| q.body,
+        /// Stable identity 0..n.
+        id: u32 = |_q, id| id,
     }
+    by_id {
+        /// Reference position x of a boundary particle in its body's frame (m). Indexed by
+        /// particle id, not by position: it is not permuted by the sort.
+        x0: f64 = |q| q.x,
+        /// Reference position z (m), indexed by id.
+        z0: f64 = |q| q.z,
+        /// Wall normal x at a boundary particle (into the fluid), for repulsive walls; indexed
+        /// by id.
+        nx: f64 = |q| q.normal.0,
+        /// Wall normal z, indexed by id.
+        nz: f64 = |q| q.normal.1,
+    }
+}
+
+/// How a per-particle array is indexed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Indexing {
+    /// By position: reordered by every sort ([`Particles::permute`]).
+    Position,
+    /// By particle id: never reordered.
+    Id,
+}
+
+/// One entry of [`Particles::ARRAYS`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArrayInfo {
+    /// The field's name (`"x"`, `"rho"`, ...).
+    pub name: &'static str,
+    /// Its indexing.
+    pub indexing: Indexing,
+}
+
+/// A per-particle array, typed, as [`Particles::for_each_array`] hands it out.
+#[derive(Clone, Copy, Debug)]
+pub enum Array<'a> {
+    /// f64 values.
+    F64(&'a [f64]),
+    /// u8 values (phase, flags).
+    U8(&'a [u8]),
+    /// u16 values (body).
+    U16(&'a [u16]),
+    /// u32 values (id).
+    U32(&'a [u32]),
+    /// Fluid or boundary.
+    Kind(&'a [Kind]),
+}
+
+/// A mutable per-particle array ([`Particles::for_each_array_mut`]).
+#[derive(Debug)]
+pub enum ArrayMut<'a> {
+    /// f64 values.
+    F64(&'a mut Vec<f64>),
+    /// u8 values (phase, flags).
+    U8(&'a mut Vec<u8>),
+    /// u16 values (body).
+    U16(&'a mut Vec<u16>),
+    /// u32 values (id).
+    U32(&'a mut Vec<u32>),
+    /// Fluid or boundary.
+    Kind(&'a mut Vec<Kind>),
+}
+
+macro_rules! array_from {
+    ($($t:ty => $v:ident),*) => {$(
+        impl<'a> From<&'a [$t]> for Array<'a> {
+            fn from(s: &'a [$t]) -> Self {
+                Array::$v(s)
+            }
+        }
+        impl<'a> From<&'a mut Vec<$t>> for ArrayMut<'a> {
+            fn from(s: &'a mut Vec<$t>) -> Self {
+                ArrayMut::$v(s)
+            }
+        }
+    )*};
+}
+array_from!(f64 => F64, u8 => U8, u16 => U16, u32 => U32, Kind => Kind);
+
+/// One array's permutation, boxed so that arrays of every type go through one parallel
+/// iterator.
+trait PermuteJob: Send {
+    fn run(&mut self, order: &[u32]);
+}
+
+impl<T: Copy + Send + Sync> PermuteJob for (&mut Vec<T>, &mut Vec<T>) {
+    fn run(&mut self, order: &[u32]) {
+        if self.0.len() == order.len() {
+            apply_permutation(self.0, order, self.1);
+        }
+    }
+}
+
+fn bytes<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
 }
 
 /// One particle's initial values, for building a [`Particles`] set.
@@ -124,90 +281,77 @@ impl Particles {
         self.kind.iter().filter(|&&k| k == Kind::Fluid).count()
     }
 
-    /// Appends a particle; its id is its index at insertion; pressure is set later by the EOS.
-    pub fn push(&mut self, q: NewParticle) {
-        let id = self.x.len() as u32;
-        self.x.push(q.x);
-        self.z.push(q.z);
-        self.vx.push(q.vx);
-        self.vz.push(q.vz);
-        self.rho.push(q.rho);
-        self.p.push(0.0);
-        self.mass.push(q.mass);
-        self.phase.push(q.phase);
-        self.kind.push(q.kind);
-        self.flags.push(q.flags);
-        self.body.push(q.body);
-        self.x0.push(q.x);
-        self.z0.push(q.z);
-        self.nx.push(q.normal.0);
-        self.nz.push(q.normal.1);
-        self.id.push(id);
+    /// The f64 arrays by name, as [`Particles::for_each_array`] (a convenience for writers
+    /// of float fields).
+    pub fn for_each_f64_array<F: FnMut(&'static str, Indexing, &[f64])>(&self, mut f: F) {
+        self.for_each_array(|name, ix, a| {
+            if let Array::F64(v) = a {
+                f(name, ix, v)
+            }
+        });
     }
+}
 
-    /// Rearranges every per-position array by `order` (`new[k] = old[order[k]]`), the arrays
-    /// in parallel; the integrator's saved state too if `with_saved` (it is stale at the start
-    /// of a step, where it is about to be overwritten).
-    pub fn permute(&mut self, order: &[u32], with_saved: bool) {
-        use rayon::prelude::*;
-        let Particles {
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn particle(x: f64) -> NewParticle {
+        NewParticle {
             x,
-            z,
-            vx,
-            vz,
-            rho,
-            p,
-            mass,
-            phase,
-            kind,
-            flags,
-            body,
-            id,
-            saved,
-            spare,
-            ..
-        } = self;
-        let mut floats: Vec<&mut Vec<f64>> = vec![x, z, vx, vz, rho, p, mass];
-        if with_saved {
-            floats.extend(saved.iter_mut());
+            z: -x,
+            vx: 1.0,
+            vz: 2.0,
+            rho: 1000.0 + x,
+            mass: 0.1,
+            phase: 1,
+            kind: Kind::Boundary,
+            flags: flags::FREE_SLIP,
+            body: 3,
+            normal: (0.0, 1.0),
         }
-        assert!(floats.len() <= spare.f.len());
-        let Spare {
-            f,
-            b: [b0, b1],
-            k,
-            u,
-            i,
-        } = spare;
-        rayon::join(
-            || {
-                floats
-                    .into_par_iter()
-                    .zip(f.par_iter_mut())
-                    .for_each(|(v, sp)| permute_with(v, order, sp))
-            },
-            || {
-                permute_with(phase, order, b0);
-                permute_with(flags, order, b1);
-                permute_with(kind, order, k);
-                permute_with(body, order, u);
-                permute_with(id, order, i);
-            },
-        );
     }
 
-    /// Heap bytes held by the particle arrays, the integrator's saved state and the sort's
-    /// spare buffers.
-    pub fn heap_bytes(&self) -> usize {
-        fn b<T>(v: &Vec<T>) -> usize {
-            v.capacity() * std::mem::size_of::<T>()
+    #[test]
+    fn permute_moves_position_arrays_only() {
+        let mut ps = Particles::default();
+        for k in 0..4 {
+            ps.push(particle(k as f64));
         }
-        let mut n = b(&self.x) + b(&self.z) + b(&self.vx) + b(&self.vz) + b(&self.rho);
-        n += b(&self.p) + b(&self.mass) + b(&self.x0) + b(&self.z0) + b(&self.nx) + b(&self.nz);
-        n += b(&self.phase) + b(&self.kind) + b(&self.flags) + b(&self.body) + b(&self.id);
-        n += self.saved.iter().map(b).sum::<usize>();
-        n += self.spare.f.iter().map(b).sum::<usize>();
-        n += self.spare.b.iter().map(b).sum::<usize>();
-        n + b(&self.spare.k) + b(&self.spare.u) + b(&self.spare.i)
+        ps.permute(&[2, 0, 3, 1], false);
+        assert_eq!(ps.x, [2.0, 0.0, 3.0, 1.0]);
+        assert_eq!(ps.rho, [1002.0, 1000.0, 1003.0, 1001.0]);
+        assert_eq!(ps.id, [2, 0, 3, 1]);
+        assert_eq!(ps.x0, [0.0, 1.0, 2.0, 3.0]);
+        assert!(ps.heap_bytes() >= 4 * (12 * 8 + 2 + 1 + 2 + 4));
+    }
+
+    #[test]
+    fn every_array_is_listed_once_with_its_length() {
+        let mut ps = Particles::default();
+        ps.push(particle(0.5));
+        let mut seen = Vec::new();
+        ps.for_each_array(|name, ix, a| {
+            let len = match a {
+                Array::F64(v) => v.len(),
+                Array::U8(v) => v.len(),
+                Array::U16(v) => v.len(),
+                Array::U32(v) => v.len(),
+                Array::Kind(v) => v.len(),
+            };
+            assert_eq!(len, 1, "{name}");
+            seen.push(ArrayInfo { name, indexing: ix });
+        });
+        assert_eq!(seen, Particles::ARRAYS);
+        assert_eq!(seen.len(), 16);
+        let mut f64s = 0;
+        ps.for_each_f64_array(|_, _, v| f64s += v.len());
+        assert_eq!(f64s, 11);
+        ps.for_each_array_mut(|name, _, a| {
+            if let (ArrayMut::F64(v), "rho") = (a, name) {
+                v[0] = 7.0;
+            }
+        });
+        assert_eq!(ps.rho, [7.0]);
     }
 }
