@@ -13,6 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod altomare2017;
+pub mod body_motion;
 pub mod forces;
 pub mod fourtakas2019;
 pub mod grenier2009;
@@ -30,7 +31,7 @@ pub mod solver;
 pub mod tait;
 
 pub use altomare2017::DampingZone;
-pub use monaghan1989::{BodyMotion, NoBodies};
+pub use body_motion::{BodyMotion, NoBodies};
 pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};

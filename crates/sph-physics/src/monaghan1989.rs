@@ -12,25 +12,10 @@
 //! is integrated like the fluid's (dynamic boundary particles).
 
 use crate::altomare2017::damping_factor;
+pub use crate::body_motion::{BodyMotion, NoBodies};
 use crate::params::{Params, ViscosityKind};
 use crate::particles::{Kind, Particles, FIXED_BODY};
 use rayon::prelude::*;
-
-/// Prescribed motion of boundary bodies (paddles, booms): the position and velocity at time
-/// `t` of a particle of body `body` whose reference position is (x0, z0).
-pub trait BodyMotion: Sync {
-    /// Returns [x, z, vx, vz].
-    fn state(&self, body: u16, x0: f64, z0: f64, t: f64) -> [f64; 4];
-}
-
-/// No moving bodies.
-pub struct NoBodies;
-
-impl BodyMotion for NoBodies {
-    fn state(&self, _body: u16, x0: f64, z0: f64, _t: f64) -> [f64; 4] {
-        [x0, z0, 0.0, 0.0]
-    }
-}
 
 /// The stable time step for the rates of the current state (s).
 pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::Rates) -> f64 {
