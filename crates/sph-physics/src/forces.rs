@@ -1,22 +1,43 @@
 //! The pair loop: each particle gathers its own rates (momentum eq. 6, continuity eq. 5')
 //! from its neighbours in the cell list's fixed order, in parallel over particles with no
 //! shared writes, so the result is bitwise the same for any number of threads.
+//!
+//! The loop knows no physics beyond the pair geometry, gravity and the CFL signal speed: the
+//! terms are the types of [`crate::terms`], one per paper, assembled from [`Params`] by
+//! [`crate::scheme::with_scheme`] into one tuple, for which [`pair_loop`] is monomorphised
+//! (kernel × scheme), then the post terms (surface tension) run.
+//!
+//! # Adding a term
+//!
+//! 1. Write the term in its own file named after its paper, `src/<author><year>.rs`: a
+//!    type holding its constants (per-phase tables built from [`Params`] in `new`) and
+//!    `impl PairTerm` with `fluid_pair` and/or `wall_pair` (or `taken_wall_pair` for a wall
+//!    model), adding to the [`Bracket`](crate::terms::Bracket) of eq. (6) or to the
+//!    [`Sums`](crate::terms::Sums); `type Own` for what it precomputes per particle i;
+//!    `dt_limit` if it limits Δt. A multi-sweep term implements
+//!    [`PostTerm`](crate::terms::PostTerm) instead, with its scratch as a field of
+//!    [`Workspace`]. Unit-test it in the same file.
+//! 2. Declare the module in `src/lib.rs` (`pub mod <author><year>;`).
+//! 3. If it is a case option, add its field or enum variant to `src/params.rs`.
+//! 4. Register it: one line in `src/scheme.rs`, in [`crate::scheme::with_scheme`] (or a
+//!    `match` arm of the option's stage there), at the place in the tuple where its
+//!    floating-point order belongs (terms are called in tuple order; see [`crate::terms`]).
+//! 5. Add a case to `examples/repro.rs` if the term changes what the harness covers.
+//!
+//! Nothing else changes: the loop, [`Rates`] and the integrator are generic over the scheme.
 
-use crate::fourtakas2019::hydrostatic_density_difference;
-use crate::grenier2009::{interface_coefficient, interface_term};
-use crate::molteni_colagrossi2009::diffusion_term;
-use crate::monaghan1992::artificial_viscosity;
-use crate::monaghan2005::{laminar_viscosity, pair_coefficient};
-use crate::monaghan_kos1999::repulsive_force;
-use crate::morris2000::{surface_tension, Csf};
-use crate::params::{DensityDiffusion, Params, ViscosityKind, WallModel};
-use crate::particles::{flags, Kind, Particles};
+use crate::crespo2007::boundary_continuity;
+use crate::morris2000::Csf;
+use crate::params::Params;
+use crate::particles::{Kind, Particles};
+use crate::scheme::{with_scheme, SchemeUser};
+use crate::terms::{Bracket, Home, Pair, PairTerm, PostTerm, Sums};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::{CellList, Rows};
 
 /// Time derivatives of one evaluation, indexed like the particles.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Rates {
     /// du_x/dt (m/s²), gravity included.
     pub ax: Vec<f64>,
@@ -26,10 +47,38 @@ pub struct Rates {
     pub drho: Vec<f64>,
     /// Per particle: max_j |h u_ij·r_ij/(r_ij² + η²)| (m/s), for the CFL condition.
     pub visc_speed: Vec<f64>,
-    /// Scratch: what the loop reads of each neighbour, packed (see [`Nb`]).
+    /// The smallest Δt limit of the scheme's terms (s; infinite if none).
+    pub dt_limit: f64,
+}
+
+impl Default for Rates {
+    fn default() -> Self {
+        Rates {
+            ax: Vec::new(),
+            az: Vec::new(),
+            drho: Vec::new(),
+            visc_speed: Vec::new(),
+            dt_limit: f64::INFINITY,
+        }
+    }
+}
+
+/// Scratch of the force evaluation, reused from one evaluation to the next: the packed
+/// neighbour records and the post terms' buffers.
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    /// What the loop reads of each neighbour, packed (see [`Nb`]).
     nb: Vec<Nb>,
     /// Surface-tension sweeps (normals, curvature, a_s), when σ is set.
     pub csf: Csf,
+}
+
+impl Workspace {
+    /// Heap bytes of the packed neighbour records (the surface-tension buffers are not
+    /// counted, as before the split).
+    pub fn heap_bytes(&self) -> usize {
+        self.nb.capacity() * std::mem::size_of::<Nb>()
+    }
 }
 
 /// What the pair loop reads of a neighbour j, packed into one record per particle, built once
@@ -38,23 +87,32 @@ pub struct Rates {
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C)]
 pub struct Nb {
-    x: f64,
-    z: f64,
-    vx: f64,
-    vz: f64,
-    rho: f64,
-    inv_rho: f64,
-    vol: f64,
-    pvol: f64,
-    mass: f64,
+    /// Position x (m).
+    pub x: f64,
+    /// Position z (m).
+    pub z: f64,
+    /// Velocity x (m/s).
+    pub vx: f64,
+    /// Velocity z (m/s).
+    pub vz: f64,
+    /// Density ρ (kg/m³).
+    pub rho: f64,
+    /// 1/ρ.
+    pub inv_rho: f64,
+    /// Volume V = m/ρ (m²).
+    pub vol: f64,
+    /// P V.
+    pub pvol: f64,
+    /// Mass m (kg/m).
+    pub mass: f64,
     /// Boundary particle.
-    wall: bool,
+    pub wall: bool,
     /// Phase index.
-    phase: u8,
+    pub phase: u8,
     /// Flag bits.
-    flags: u8,
+    pub flags: u8,
     /// Body index.
-    body: u16,
+    pub body: u16,
 }
 
 impl Rates {
@@ -64,7 +122,6 @@ impl Rates {
             + self.az.capacity()
             + self.drho.capacity()
             + self.visc_speed.capacity())
-            + self.nb.capacity() * std::mem::size_of::<Nb>()
     }
 
     fn resize(&mut self, n: usize) {
@@ -72,55 +129,6 @@ impl Rates {
         self.az.resize(n, 0.0);
         self.drho.resize(n, 0.0);
         self.visc_speed.resize(n, 0.0);
-    }
-}
-
-/// Pair-independent per-phase constants the loop reads.
-struct PhaseTables {
-    c0: Vec<f64>,
-    mu: Vec<f64>,
-    /// δ h c0 of the density diffusion per phase (0: off).
-    ddt: Vec<f64>,
-    rho0: Vec<f64>,
-    b: Vec<f64>,
-    gamma: Vec<f64>,
-}
-
-/// A viscosity model as a type, so that the chosen model is monomorphised into the loop.
-trait Visc: Copy + Send + Sync {
-    /// Needs the pair-mean density (one shared division gives it with 1/(r² + η²)).
-    const NEEDS_RHO_MEAN: bool;
-    /// Uses the laminar pair coefficient.
-    const LAMINAR: bool;
-    /// Π_ij from x = u_ij·r_ij/(r² + η²), c̄, 2/(ρ_i + ρ_j), 1/ρ_i, 1/ρ_j and the laminar pair
-    /// coefficient.
-    fn pi(&self, x: f64, c_mean: f64, inv_rho_mean: f64, inv_i: f64, inv_j: f64, coef: f64) -> f64;
-}
-
-#[derive(Clone, Copy)]
-struct ArtVisc {
-    alpha: f64,
-    h: f64,
-}
-
-impl Visc for ArtVisc {
-    const NEEDS_RHO_MEAN: bool = true;
-    const LAMINAR: bool = false;
-    #[inline(always)]
-    fn pi(&self, x: f64, c_mean: f64, inv_rho_mean: f64, _: f64, _: f64, _: f64) -> f64 {
-        artificial_viscosity(self.alpha, self.h, x, c_mean, inv_rho_mean)
-    }
-}
-
-#[derive(Clone, Copy)]
-struct LamVisc;
-
-impl Visc for LamVisc {
-    const NEEDS_RHO_MEAN: bool = false;
-    const LAMINAR: bool = true;
-    #[inline(always)]
-    fn pi(&self, x: f64, _: f64, _: f64, inv_i: f64, inv_j: f64, coef: f64) -> f64 {
-        laminar_viscosity(coef, inv_i, inv_j, x)
     }
 }
 
@@ -132,108 +140,60 @@ pub fn compute_rates<K: Kernel>(
     particles: &Particles,
     cells: &CellList,
     rates: &mut Rates,
+    work: &mut Workspace,
 ) {
-    match params.viscosity {
-        ViscosityKind::Artificial { alpha } => dispatch(
+    with_scheme(
+        params,
+        Evaluate {
             kernel,
             params,
             particles,
             cells,
             rates,
-            ArtVisc { alpha, h: params.h },
-        ),
-        ViscosityKind::Laminar => dispatch(kernel, params, particles, cells, rates, LamVisc),
-    }
-    if let Some(sigma) = params.surface_tension {
-        if sigma > 0.0 && params.phases.len() > 1 {
-            surface_tension(kernel, sigma, particles, cells, &mut rates.csf);
-            let Rates { ax, az, csf, .. } = rates;
-            ax.par_iter_mut()
-                .zip(az.par_iter_mut())
-                .zip(csf.accel.par_iter())
-                .with_min_len(4096)
-                .for_each(|((a, b), s)| {
-                    *a += s[0];
-                    *b += s[1];
-                });
-        }
+            work,
+        },
+    );
+}
+
+/// One evaluation, run with the scheme [`with_scheme`] picks.
+struct Evaluate<'a, K> {
+    kernel: &'a K,
+    params: &'a Params,
+    particles: &'a Particles,
+    cells: &'a CellList,
+    rates: &'a mut Rates,
+    work: &'a mut Workspace,
+}
+
+impl<K: Kernel> SchemeUser for Evaluate<'_, K> {
+    type Output = ();
+
+    fn run<T: PairTerm, P: PostTerm>(self, terms: T, post: P) {
+        let Evaluate {
+            kernel,
+            params,
+            particles,
+            cells,
+            rates,
+            work,
+        } = self;
+        pair_loop(
+            kernel,
+            params,
+            particles,
+            cells,
+            rates,
+            &mut work.nb,
+            &terms,
+        );
+        post.apply(kernel, particles, cells, work, rates);
+        rates.dt_limit = terms.dt_limit().min(post.dt_limit());
     }
 }
 
-/// Picks the monomorphised loop for the wall model and density diffusion.
-fn dispatch<K: Kernel, V: Visc>(
-    kernel: &K,
-    params: &Params,
-    ps: &Particles,
-    cells: &CellList,
-    rates: &mut Rates,
-    visc: V,
-) {
-    let rep = matches!(params.walls, WallModel::Repulsive { .. });
-    let ddt = !matches!(params.density_diffusion, DensityDiffusion::None);
-    match (rep, ddt) {
-        (false, false) => {
-            compute_with::<K, V, false, false>(kernel, params, ps, cells, rates, visc)
-        }
-        (false, true) => compute_with::<K, V, false, true>(kernel, params, ps, cells, rates, visc),
-        (true, false) => compute_with::<K, V, true, false>(kernel, params, ps, cells, rates, visc),
-        (true, true) => compute_with::<K, V, true, true>(kernel, params, ps, cells, rates, visc),
-    }
-}
-
-/// The loop, monomorphised over kernel, viscosity model, wall model (`REPULSIVE`) and
-/// density diffusion (`DDT`), so the chosen combination runs with no dead branches.
-fn compute_with<K: Kernel, V: Visc, const REPULSIVE: bool, const DDT: bool>(
-    kernel: &K,
-    params: &Params,
-    ps: &Particles,
-    cells: &CellList,
-    rates: &mut Rates,
-    visc: V,
-) {
-    let n = ps.len();
-    rates.resize(n);
-    let tables = PhaseTables {
-        c0: params.phases.iter().map(|p| p.eos.c0).collect(),
-        mu: params.phases.iter().map(|p| p.mu).collect(),
-        ddt: params
-            .phases
-            .iter()
-            .map(|p| match params.density_diffusion {
-                DensityDiffusion::None => 0.0,
-                DensityDiffusion::MolteniColagrossi { delta }
-                | DensityDiffusion::Fourtakas { delta } => delta * params.h * p.eos.c0,
-            })
-            .collect(),
-        rho0: params.phases.iter().map(|p| p.eos.rho0).collect(),
-        b: params.phases.iter().map(|p| p.eos.b).collect(),
-        gamma: params.phases.iter().map(|p| p.eos.gamma).collect(),
-    };
-    let fourtakas = matches!(params.density_diffusion, DensityDiffusion::Fourtakas { .. });
-    let g_mag = -params.gravity.1;
-    let support = kernel.support_radius();
-    let r2max = support * support;
-    let h = params.h;
-    let eta2 = params.eta2();
-    let (gx, gz) = params.gravity;
-    let (swl, depth) = match params.walls {
-        WallModel::Repulsive {
-            still_water_level,
-            depth,
-        } => (still_water_level, depth),
-        WallModel::Dynamic => (0.0, 0.0),
-    };
-    let dx = params.dx;
-
-    let Rates {
-        ax,
-        az,
-        drho,
-        visc_speed,
-        nb,
-        ..
-    } = rates;
-    nb.resize(n, Nb::default());
+/// Packs what the loop reads of each particle into `nb`.
+fn pack(ps: &Particles, nb: &mut Vec<Nb>) {
+    nb.resize(ps.len(), Nb::default());
     nb.par_iter_mut()
         .enumerate()
         .with_min_len(4096)
@@ -256,161 +216,155 @@ fn compute_with<K: Kernel, V: Visc, const REPULSIVE: bool, const DDT: bool>(
                 body: ps.body[i],
             };
         });
-    let nb = &nb[..];
-    let (wnx, wnz, ids) = (&ps.nx[..], &ps.nz[..], &ps.id[..]);
+}
 
-    // One particle's (a_x, a_z, dρ/dt, max visc speed), from its cell's neighbour rows.
-    let eval = |i: usize, ranges: &Rows| -> [f64; 4] {
-        let Nb {
-            x: xi,
-            z: zi,
-            vx: vxi,
-            vz: vzi,
-            rho: rhoi,
-            ..
-        } = nb[i];
-        if nb[i].wall {
-            // Dynamic boundary particle: continuity only (5'), from every neighbour that
-            // moves relative to it. (Self and same-body pairs add nothing.)
-            if REPULSIVE {
+/// What one evaluation of the scheme `T` reads besides the neighbour rows.
+struct Loop<'a, K, T> {
+    kernel: &'a K,
+    terms: &'a T,
+    nb: &'a [Nb],
+    ps: &'a Particles,
+    c0: Vec<f64>,
+    r2max: f64,
+    h: f64,
+    eta2: f64,
+    gravity: (f64, f64),
+}
+
+impl<K: Kernel, T: PairTerm> Loop<'_, K, T> {
+    /// One particle's (a_x, a_z, dρ/dt, max visc speed), from its cell's neighbour rows.
+    #[inline(always)]
+    fn particle(&self, i: usize, ranges: &Rows) -> [f64; 4] {
+        let me = &self.nb[i];
+        if me.wall {
+            if !T::WALL_CONTINUITY {
                 return [0.0; 4];
             }
-            let bi = nb[i].body;
-            let mut sum = 0.0;
-            let mut vs_max = 0.0f64;
-            for r in ranges.iter().cloned() {
-                for q in &nb[r] {
-                    let dxij = xi - q.x;
-                    let dzij = zi - q.z;
-                    let r2 = dxij * dxij + dzij * dzij;
-                    if r2 >= r2max || (q.wall && q.body == bi) {
-                        continue;
-                    }
-                    let f = kernel.grad_factor_within(r2.sqrt());
-                    let udotr = (vxi - q.vx) * dxij + (vzi - q.vz) * dzij;
-                    sum += q.vol * udotr * f;
-                    vs_max = vs_max.max((h * udotr / (r2 + eta2)).abs());
-                }
-            }
-            return [0.0, 0.0, rhoi * sum, vs_max];
+            return boundary_continuity(
+                self.kernel,
+                self.nb,
+                me,
+                ranges,
+                self.r2max,
+                self.h,
+                self.eta2,
+            );
         }
-
-        let pi = ps.p[i];
-        let inv_rhoi = nb[i].inv_rho;
-        let phi = nb[i].phase as usize;
-        let ci = tables.c0[phi];
-        let mui = tables.mu[phi];
-        let ddt = tables.ddt[phi];
-        // Walls and same-phase neighbours: both viscosities are the fluid's own.
-        let lam_wall = if V::LAMINAR {
-            pair_coefficient(mui, mui)
-        } else {
-            0.0
+        let phase = me.phase as usize;
+        let home = Home {
+            i,
+            nb: me,
+            p: self.ps.p[i],
+            phase,
+            c0: self.c0[phase],
+            particles: self.ps,
         };
-        let lam_self = lam_wall;
-        let mut diff = 0.0;
-        let mut axi = 0.0;
-        let mut azi = 0.0;
-        let mut cont = 0.0;
+        let own = self.terms.own(&home);
+        let mut s = Sums::default();
         let mut vs_max = 0.0f64;
         // The particle itself is visited: r = 0 gives no contribution to any sum.
         for r in ranges.iter().cloned() {
             let start = r.start;
-            for (k, q) in nb[r].iter().enumerate() {
-                let dxij = xi - q.x;
-                let dzij = zi - q.z;
-                let r2 = dxij * dxij + dzij * dzij;
-                if r2 >= r2max {
-                    continue;
+            for (k, q) in self.nb[r].iter().enumerate() {
+                if let Some(v) = self.pair(&home, &own, start + k, q, &mut s) {
+                    vs_max = vs_max.max(v);
                 }
-                let f = kernel.grad_factor_within(r2.sqrt());
-                let uxij = vxi - q.vx;
-                let uzij = vzi - q.vz;
-                let udotr = uxij * dxij + uzij * dzij;
-                let r2e = r2 + eta2;
-                let rhoj = q.rho;
-                // One division for both 1/(r² + η²) and 2/(ρ_i + ρ_j).
-                let (inv_r2e, inv_rho_mean) = if V::NEEDS_RHO_MEAN {
-                    let rs = rhoi + rhoj;
-                    let inv = 1.0 / (r2e * rs);
-                    (inv * rs, 2.0 * inv * r2e)
-                } else {
-                    (1.0 / r2e, 0.0)
-                };
-                let xv = udotr * inv_r2e;
-                vs_max = vs_max.max((h * xv).abs());
-                if REPULSIVE && q.wall {
-                    let j = start + k;
-                    let (fx, fz) = repulsive_force(
-                        dxij,
-                        dzij,
-                        uxij,
-                        uzij,
-                        wnx[ids[j] as usize],
-                        wnz[ids[j] as usize],
-                        h,
-                        dx,
-                        ci,
-                        zi - swl,
-                        depth,
-                    );
-                    axi += fx;
-                    azi += fz;
-                    continue;
-                }
-                let volj = q.vol;
-                cont += volj * udotr * f;
-                // Pressure: m_j (P_i + P_j)/(ρ_i ρ_j) = (P_i V_j + P_j V_j)/ρ_i.
-                let mut mterm = (pi * volj + q.pvol) * inv_rhoi;
-                if q.wall {
-                    if q.flags & flags::FREE_SLIP == 0 {
-                        mterm +=
-                            q.mass * visc.pi(xv, ci, inv_rho_mean, inv_rhoi, q.inv_rho, lam_wall);
-                    }
-                } else {
-                    let phj = q.phase as usize;
-                    let (coef, c_mean) = if phj == phi {
-                        (lam_self, ci)
-                    } else {
-                        (
-                            if V::LAMINAR {
-                                pair_coefficient(mui, tables.mu[phj])
-                            } else {
-                                0.0
-                            },
-                            0.5 * (ci + tables.c0[phj]),
-                        )
-                    };
-                    if phj != phi {
-                        // (8): only between different phases, never with walls.
-                        let chi = interface_coefficient(tables.rho0[phi], tables.rho0[phj]);
-                        mterm += interface_term(chi, mterm);
-                    }
-                    mterm += q.mass * visc.pi(xv, c_mean, inv_rho_mean, inv_rhoi, q.inv_rho, coef);
-                    if DDT && phj == phi {
-                        let mut drho_ij = rhoj - rhoi;
-                        if fourtakas {
-                            drho_ij -= hydrostatic_density_difference(
-                                tables.rho0[phi],
-                                tables.b[phi],
-                                tables.gamma[phi],
-                                g_mag,
-                                dzij,
-                            );
-                        }
-                        diff += diffusion_term(ddt, drho_ij, f, r2, inv_r2e, volj);
-                    }
-                }
-                let s = -mterm * f;
-                axi += s * dxij;
-                azi += s * dzij;
             }
         }
-        [axi + gx, azi + gz, rhoi * cont + diff, vs_max]
-    };
+        let (gx, gz) = self.gravity;
+        [s.ax + gx, s.az + gz, me.rho * s.cont + s.diff, vs_max]
+    }
 
+    /// Adds the pair (i, j) to `s`; returns its signal speed |h x|, or None beyond the
+    /// support.
+    #[inline(always)]
+    fn pair(&self, home: &Home, own: &T::Own, j: usize, q: &Nb, s: &mut Sums) -> Option<f64> {
+        let me = home.nb;
+        let dx = me.x - q.x;
+        let dz = me.z - q.z;
+        let r2 = dx * dx + dz * dz;
+        if r2 >= self.r2max {
+            return None;
+        }
+        let f = self.kernel.grad_factor_within(r2.sqrt());
+        let ux = me.vx - q.vx;
+        let uz = me.vz - q.vz;
+        let udotr = ux * dx + uz * dz;
+        let r2e = r2 + self.eta2;
+        // One division for both 1/(r² + η²) and 2/(ρ_i + ρ_j).
+        let (inv_r2e, inv_rho_mean) = if T::NEEDS_RHO_MEAN {
+            let rs = me.rho + q.rho;
+            let inv = 1.0 / (r2e * rs);
+            (inv * rs, 2.0 * inv * r2e)
+        } else {
+            (1.0 / r2e, 0.0)
+        };
+        let xv = udotr * inv_r2e;
+        let p = Pair {
+            j,
+            q,
+            dx,
+            dz,
+            r2,
+            f,
+            ux,
+            uz,
+            udotr,
+            inv_r2e,
+            inv_rho_mean,
+            xv,
+        };
+        if T::TAKES_WALL_PAIRS && q.wall {
+            self.terms.taken_wall_pair(own, home, &p, s);
+        } else {
+            let mut b = Bracket::default();
+            if q.wall {
+                self.terms.wall_pair(own, home, &p, &mut b, s);
+            } else {
+                self.terms.fluid_pair(own, home, &p, &mut b, s);
+            }
+            let sc = -b.total * f;
+            s.ax += sc * dx;
+            s.az += sc * dz;
+        }
+        Some((self.h * xv).abs())
+    }
+}
+
+/// The loop, monomorphised over the kernel and the scheme `T`, so the chosen combination of
+/// terms runs with no dead branches. Fills `rates` (not the post terms' part).
+pub fn pair_loop<K: Kernel, T: PairTerm>(
+    kernel: &K,
+    params: &Params,
+    ps: &Particles,
+    cells: &CellList,
+    rates: &mut Rates,
+    nb: &mut Vec<Nb>,
+    terms: &T,
+) {
+    rates.resize(ps.len());
+    pack(ps, nb);
+    let support = kernel.support_radius();
+    let lp = Loop {
+        kernel,
+        terms,
+        nb: &nb[..],
+        ps,
+        c0: params.phases.iter().map(|p| p.eos.c0).collect(),
+        r2max: support * support,
+        h: params.h,
+        eta2: params.eta2(),
+        gravity: params.gravity,
+    };
     // Fixed chunks of consecutive particles; particles of one cell share their rows.
     const CHUNK: usize = 256;
+    let Rates {
+        ax,
+        az,
+        drho,
+        visc_speed,
+        ..
+    } = rates;
     ax.par_chunks_mut(CHUNK)
         .zip(az.par_chunks_mut(CHUNK))
         .zip(drho.par_chunks_mut(CHUNK))
@@ -427,7 +381,7 @@ fn compute_with<K: Kernel, V: Visc, const REPULSIVE: bool, const DDT: bool>(
                     ranges = cells.rows_of(cell);
                     last = cell;
                 }
-                let [a, b, d, v] = eval(i, &ranges);
+                let [a, b, d, v] = lp.particle(i, &ranges);
                 oax[k] = a;
                 oaz[k] = b;
                 odr[k] = d;

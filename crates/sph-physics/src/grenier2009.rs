@@ -10,6 +10,9 @@
 //! phases from interpenetrating where the pressure gradient would pull a light particle into
 //! the heavy phase.
 
+use crate::params::Params;
+use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
+
 /// χ, one value for the whole project (model.md §1: "found by numerical experiment, usually
 /// 0.01–0.1"). 0.05 is the middle of that range; it acts on |P_i + P_j| and so depends on the
 /// background pressure P_b a case states. Change it only with a stated physical reason.
@@ -26,6 +29,39 @@ pub fn interface_coefficient(rho0_i: f64, rho0_j: f64) -> f64 {
 #[inline(always)]
 pub fn interface_term(coef: f64, m_pressure_term: f64) -> f64 {
     coef * m_pressure_term.abs()
+}
+
+/// The interface term as a term of the bracket of (6): for fluid neighbours of another phase,
+/// m_j R_ij from the pressure part of the bracket (so it must come right after
+/// [`crate::colagrossi_landrini2003::PressureGradient`] and before the viscosity).
+#[derive(Clone, Debug)]
+pub struct InterfaceTerm {
+    rho0: Vec<f64>,
+}
+
+impl InterfaceTerm {
+    /// The term for the case's phases.
+    pub fn new(params: &Params) -> Self {
+        InterfaceTerm {
+            rho0: params.phases.iter().map(|p| p.eos.rho0).collect(),
+        }
+    }
+}
+
+impl PairTerm for InterfaceTerm {
+    type Own = ();
+
+    #[inline(always)]
+    fn own(&self, _: &Home) {}
+
+    #[inline(always)]
+    fn fluid_pair(&self, _: &(), h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
+        let phj = p.q.phase as usize;
+        if phj != h.phase {
+            let chi = interface_coefficient(self.rho0[h.phase], self.rho0[phj]);
+            b.total += interface_term(chi, b.pressure);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -14,6 +14,8 @@
 
 pub mod altomare2017;
 pub mod body_motion;
+pub mod colagrossi_landrini2003;
+pub mod crespo2007;
 pub mod forces;
 pub mod fourtakas2019;
 pub mod grenier2009;
@@ -26,9 +28,11 @@ pub mod monaghan_kos1999;
 pub mod morris2000;
 pub mod params;
 pub mod particles;
+pub mod scheme;
 pub mod shepard;
 pub mod solver;
 pub mod tait;
+pub mod terms;
 
 pub use altomare2017::DampingZone;
 pub use body_motion::{BodyMotion, NoBodies};

@@ -13,7 +13,7 @@
 
 use crate::altomare2017::damping_factor;
 pub use crate::body_motion::{BodyMotion, NoBodies};
-use crate::params::{Params, ViscosityKind};
+use crate::params::Params;
 use crate::particles::{Kind, Particles, FIXED_BODY};
 use rayon::prelude::*;
 
@@ -44,18 +44,8 @@ pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::
             || (f64::INFINITY, f64::INFINITY),
             |a, b| (a.0.min(b.0), a.1.min(b.1)),
         );
-    let mut dt = params.cfl * dt_f.min(dt_cv);
-    if let ViscosityKind::Laminar = params.viscosity {
-        let nu = params.nu_max();
-        if nu > 0.0 {
-            dt = dt.min(0.125 * h * h / nu);
-        }
-    }
-    if let Some(sigma) = params.surface_tension {
-        if sigma > 0.0 {
-            dt = dt.min(crate::morris2000::capillary_dt(params.rho0_min(), h, sigma));
-        }
-    }
+    // The terms' own limits (laminar viscosity, surface tension), from the evaluation.
+    let dt = (params.cfl * dt_f.min(dt_cv)).min(rates.dt_limit);
     dt.min(params.dt_max)
 }
 

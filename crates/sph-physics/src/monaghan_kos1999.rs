@@ -18,6 +18,9 @@
 //! ψ is the fluid particle's distance from the wall particle along the wall normal n_j
 //! (pointing into the fluid), ξ the tangential distance, Δb the wall-particle spacing.
 
+use crate::params::Params;
+use crate::terms::{Home, Pair, PairTerm, Sums};
+
 use std::f64::consts::PI;
 
 /// Acceleration (m/s²) of fluid particle i from wall particle j.
@@ -73,6 +76,59 @@ pub fn repulsive_force(
     };
     let mag = r * pxi * (eps_z + eps_u);
     (mag * nx, mag * nz)
+}
+
+/// The repulsive wall model as a term: it takes over every fluid–wall pair (no pressure,
+/// viscosity or continuity with walls) and adds [`repulsive_force`] straight to the
+/// acceleration; boundary particles get no rates.
+#[derive(Clone, Copy, Debug)]
+pub struct RepulsiveWalls {
+    h: f64,
+    db: f64,
+    still_water_level: f64,
+    depth: f64,
+}
+
+impl RepulsiveWalls {
+    /// The term for the still-water level and depth of [`crate::WallModel::Repulsive`], the
+    /// wall-particle spacing Δb = Δx.
+    pub fn new(still_water_level: f64, depth: f64, params: &Params) -> Self {
+        RepulsiveWalls {
+            h: params.h,
+            db: params.dx,
+            still_water_level,
+            depth,
+        }
+    }
+}
+
+impl PairTerm for RepulsiveWalls {
+    const TAKES_WALL_PAIRS: bool = true;
+    type Own = ();
+
+    #[inline(always)]
+    fn own(&self, _: &Home) {}
+
+    #[inline(always)]
+    fn taken_wall_pair(&self, _: &(), h: &Home, p: &Pair, s: &mut Sums) {
+        let ps = h.particles;
+        let id = ps.id[p.j] as usize;
+        let (fx, fz) = repulsive_force(
+            p.dx,
+            p.dz,
+            p.ux,
+            p.uz,
+            ps.nx[id],
+            ps.nz[id],
+            self.h,
+            self.db,
+            h.c0,
+            h.nb.z - self.still_water_level,
+            self.depth,
+        );
+        s.ax += fx;
+        s.az += fz;
+    }
 }
 
 #[cfg(test)]

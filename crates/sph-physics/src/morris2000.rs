@@ -15,7 +15,10 @@
 //! both sides of the interface towards the drop's centre (model.md's sign check). The three
 //! sweeps gather per particle in the cell list's fixed order, like the force loop.
 
+use crate::forces::{Rates, Workspace};
+use crate::params::Params;
 use crate::particles::{Kind, Particles};
+use crate::terms::PostTerm;
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::CellList;
@@ -149,6 +152,58 @@ pub fn surface_tension<K: Kernel>(
             let s = -sigma / ps.rho[i] * k;
             *a = [s * nx, s * nz];
         });
+}
+
+/// Morris surface tension as a post-pass term: the three sweeps into
+/// [`Workspace::csf`], then a_s added to the accelerations. Present when σ > 0; the sweeps
+/// run only with more than one phase, the capillary Δt limit always.
+#[derive(Clone, Copy, Debug)]
+pub struct MorrisSurfaceTension {
+    sigma: f64,
+    active: bool,
+    dt_limit: f64,
+}
+
+impl MorrisSurfaceTension {
+    /// The term for `Params::surface_tension`, if σ is set and positive.
+    pub fn new(params: &Params) -> Option<Self> {
+        let sigma = params.surface_tension.filter(|&s| s > 0.0)?;
+        Some(MorrisSurfaceTension {
+            sigma,
+            active: params.phases.len() > 1,
+            dt_limit: capillary_dt(params.rho0_min(), params.h, sigma),
+        })
+    }
+}
+
+impl PostTerm for MorrisSurfaceTension {
+    fn apply<K: Kernel>(
+        &self,
+        kernel: &K,
+        particles: &Particles,
+        cells: &CellList,
+        work: &mut Workspace,
+        rates: &mut Rates,
+    ) {
+        if !self.active {
+            return;
+        }
+        surface_tension(kernel, self.sigma, particles, cells, &mut work.csf);
+        rates
+            .ax
+            .par_iter_mut()
+            .zip(rates.az.par_iter_mut())
+            .zip(work.csf.accel.par_iter())
+            .with_min_len(4096)
+            .for_each(|((a, b), s)| {
+                *a += s[0];
+                *b += s[1];
+            });
+    }
+
+    fn dt_limit(&self) -> f64 {
+        self.dt_limit
+    }
 }
 
 /// The capillary time-step limit of Brackbill et al. (1992), model.md §2:

@@ -1,7 +1,7 @@
 //! The solver state and one time step: neighbour sort, rates, predictor, sort, rates,
 //! corrector (two force evaluations per step).
 
-use crate::forces::{compute_rates, Rates};
+use crate::forces::{compute_rates, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::params::Params;
 use crate::particles::{Kind, Particles};
@@ -32,6 +32,7 @@ pub struct Solver<K: Kernel> {
     limit: Bounds,
     cells: CellList,
     rates: Rates,
+    work: Workspace,
 }
 
 impl<K: Kernel> Solver<K> {
@@ -52,6 +53,7 @@ impl<K: Kernel> Solver<K> {
             limit,
             cells,
             rates: Rates::default(),
+            work: Workspace::default(),
         }
     }
 
@@ -80,7 +82,10 @@ impl<K: Kernel> Solver<K> {
     /// packed neighbour records and the cell list), after at least one step.
     pub fn bytes_per_particle(&self) -> f64 {
         let n = self.particles.len().max(1);
-        (self.particles.heap_bytes() + self.rates.heap_bytes() + self.cells.heap_bytes()) as f64
+        (self.particles.heap_bytes()
+            + self.rates.heap_bytes()
+            + self.work.heap_bytes()
+            + self.cells.heap_bytes()) as f64
             / n as f64
     }
 
@@ -110,6 +115,7 @@ impl<K: Kernel> Solver<K> {
             &self.particles,
             &self.cells,
             &mut self.rates,
+            &mut self.work,
         );
     }
 
