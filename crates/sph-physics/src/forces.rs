@@ -12,10 +12,10 @@
 //! 1. Write the term in its own file named after its paper, `src/<author><year>.rs`: a
 //!    type holding its constants (per-phase tables built from [`Params`] in `new`) and
 //!    `impl PairTerm` with `fluid_pair` and/or `wall_pair` (or `taken_wall_pair` for a wall
-//!    model), adding to the [`Bracket`](crate::terms::Bracket) of eq. (6) or to the
-//!    [`Sums`](crate::terms::Sums); `type Own` for what it precomputes per particle i;
+//!    model), adding to the [`Bracket`] of eq. (6) or to the
+//!    [`Sums`]; `type Own` for what it precomputes per particle i;
 //!    `dt_limit` if it limits Δt. A multi-sweep term implements
-//!    [`PostTerm`](crate::terms::PostTerm) instead, with its scratch as a field of
+//!    [`PostTerm`] instead, with its scratch as a field of
 //!    [`Workspace`]. Unit-test it in the same file.
 //! 2. Declare the module in `src/lib.rs` (`pub mod <author><year>;`).
 //! 3. If it is a case option, add its field or enum variant to `src/params.rs`.

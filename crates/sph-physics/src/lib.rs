@@ -2,14 +2,23 @@
 //! equation of state, the pair loop of the momentum and continuity equations with its
 //! viscosity and wall terms, the Shepard filter, and predictor–corrector time stepping.
 //!
-//! Each model from a paper lives in one file named after it:
-//! [`tait`] (eq. 19), [`monaghan1992`] (artificial viscosity), [`monaghan2005`] (laminar
-//! multi-fluid viscosity, eq. 7), [`monaghan_kos1999`] (repulsive walls), [`shepard`]
-//! (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24, and Δt),
-//! [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density diffusion),
-//! [`grenier2009`] (interface pressure term, eq. 8), [`morris2000`] (surface tension,
-//! eq. 9–18), [`altomare2017`] (damping zone).
+//! Each model from a paper lives in one file named after it, as a term type where it acts in
+//! the pair loop: [`colagrossi_landrini2003`] (continuity (5') and pressure gradient (6):
+//! `Continuity`, `PressureGradient`), [`monaghan1992`] (`ArtificialViscosity`),
+//! [`monaghan2005`] (`LaminarViscosity`, eq. 7), [`grenier2009`] (`InterfaceTerm`, eq. 8),
+//! [`crespo2007`] (`DynamicWalls`, dynamic boundary particles), [`monaghan_kos1999`]
+//! (`RepulsiveWalls`), [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density
+//! diffusion), [`morris2000`] (surface tension, eq. 9–18, a post-pass term), [`tait`]
+//! (eq. 19), [`shepard`] (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24,
+//! and Δt), [`altomare2017`] (damping zone).
+//!
+//! The pair loop ([`forces`]) is generic over a scheme, a tuple of [`terms::PairTerm`]s that
+//! [`scheme::with_scheme`] assembles from [`Params`]; [`forces`] documents, step by step,
+//! how to add a term. The per-particle arrays are declared once in [`particles`] and can be
+//! iterated by name ([`Particles::for_each_array`]). [`Stepper`] is the interface a run loop
+//! needs of a solver; [`BodyMotion`] the one the integrator needs of moving bodies.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod altomare2017;
@@ -31,6 +40,7 @@ pub mod particles;
 pub mod scheme;
 pub mod shepard;
 pub mod solver;
+pub mod stepper;
 pub mod tait;
 pub mod terms;
 
@@ -39,6 +49,7 @@ pub use body_motion::{BodyMotion, NoBodies};
 pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};
+pub use stepper::Stepper;
 pub use tait::Tait;
 
 #[cfg(test)]

@@ -116,27 +116,12 @@ pub(crate) fn advance(
                 Stage::CorrectorFinal => 2.0 * r_half - srho[i],
             };
             *rhoi = new_rho;
+            let mut st = [*xi, *zi, *vxi, *vzi];
             match kind[i] {
                 Kind::Fluid => {
-                    let ux_half = svx[i] + half * rates.ax[i];
-                    let uz_half = svz[i] + half * rates.az[i];
-                    match stage {
-                        Stage::Predictor => {
-                            *xi = sx[i] + half * svx[i];
-                            *zi = sz[i] + half * svz[i];
-                            *vxi = ux_half;
-                            *vzi = uz_half;
-                        }
-                        Stage::CorrectorFinal => {
-                            let x_half = sx[i] + half * ux_half;
-                            let z_half = sz[i] + half * uz_half;
-                            *xi = 2.0 * x_half - sx[i];
-                            *zi = 2.0 * z_half - sz[i];
-                            let damp = damping_factor(&params.damping, *xi, dt);
-                            *vxi = (2.0 * ux_half - svx[i]) * damp;
-                            *vzi = (2.0 * uz_half - svz[i]) * damp;
-                        }
-                    }
+                    let saved = [sx[i], sz[i], svx[i], svz[i]];
+                    let a = [rates.ax[i], rates.az[i]];
+                    st = advance_fluid(saved, a, half, dt, stage, &params.damping);
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
@@ -147,15 +132,40 @@ pub(crate) fn advance(
                     }
                     let new_rho = *rhoi;
                     if body[i] != FIXED_BODY {
-                        let [bx, bz, bvx, bvz] =
-                            motion.state(body[i], x0[id[i] as usize], z0[id[i] as usize], t_target);
-                        *xi = bx;
-                        *zi = bz;
-                        *vxi = bvx;
-                        *vzi = bvz;
+                        let k = id[i] as usize;
+                        st = motion.state(body[i], x0[k], z0[k], t_target);
                     }
                     *pi = eos[0].pressure(new_rho);
                 }
             }
+            [*xi, *zi, *vxi, *vzi] = st;
         });
+}
+
+/// A fluid particle's [x, z, vx, vz] after the stage, from its saved state and acceleration.
+#[inline(always)]
+fn advance_fluid(
+    saved: [f64; 4],
+    a: [f64; 2],
+    half: f64,
+    dt: f64,
+    stage: Stage,
+    damping: &[crate::altomare2017::DampingZone],
+) -> [f64; 4] {
+    let [sx, sz, svx, svz] = saved;
+    let ux_half = svx + half * a[0];
+    let uz_half = svz + half * a[1];
+    match stage {
+        Stage::Predictor => [sx + half * svx, sz + half * svz, ux_half, uz_half],
+        Stage::CorrectorFinal => {
+            let x_half = sx + half * ux_half;
+            let z_half = sz + half * uz_half;
+            let x = 2.0 * x_half - sx;
+            let z = 2.0 * z_half - sz;
+            let damp = damping_factor(damping, x, dt);
+            let vx = (2.0 * ux_half - svx) * damp;
+            let vz = (2.0 * uz_half - svz) * damp;
+            [x, z, vx, vz]
+        }
+    }
 }

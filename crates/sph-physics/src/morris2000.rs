@@ -54,42 +54,14 @@ pub fn surface_tension<K: Kernel>(
     out: &mut Csf,
 ) {
     let n = ps.len();
-    let r2max = kernel.support_radius().powi(2);
     let eps = 0.01 / kernel.h();
-    let fluid = |j: usize| ps.kind[j] == Kind::Fluid;
     // (13)
     out.normal.resize(n, [0.0; 2]);
     out.normal
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, ni)| {
-            *ni = [0.0; 2];
-            if !fluid(i) {
-                return;
-            }
-            let ci = colour(ps.phase[i]);
-            let (xi, zi) = (ps.x[i], ps.z[i]);
-            let mut nx = 0.0;
-            let mut nz = 0.0;
-            for r in cells.particle_ranges(i) {
-                for j in r {
-                    if !fluid(j) || ps.phase[j] == ps.phase[i] {
-                        continue;
-                    }
-                    let (dx, dz) = (xi - ps.x[j], zi - ps.z[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= r2max {
-                        continue;
-                    }
-                    let f = kernel.grad_factor_within(r2.sqrt());
-                    let s = ps.mass[j] / ps.rho[j] * (colour(ps.phase[j]) - ci) * f;
-                    nx += s * dx;
-                    nz += s * dz;
-                }
-            }
-            *ni = [nx, nz];
-        });
+        .for_each(|(i, ni)| *ni = normal(kernel, ps, cells, i));
     // (15)–(16)
     let unit: Vec<Option<[f64; 2]>> = out
         .normal
@@ -106,35 +78,7 @@ pub fn surface_tension<K: Kernel>(
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, ki)| {
-            *ki = 0.0;
-            let Some([uxi, uzi]) = unit[i] else { return };
-            if !fluid(i) {
-                return;
-            }
-            let (xi, zi) = (ps.x[i], ps.z[i]);
-            let mut num = 0.0;
-            let mut den = 0.0;
-            for r in cells.particle_ranges(i) {
-                for j in r {
-                    let Some([uxj, uzj]) = unit[j] else { continue };
-                    if !fluid(j) {
-                        continue;
-                    }
-                    let (dx, dz) = (xi - ps.x[j], zi - ps.z[j]);
-                    let r2 = dx * dx + dz * dz;
-                    if r2 >= r2max {
-                        continue;
-                    }
-                    let r = r2.sqrt();
-                    let vj = ps.mass[j] / ps.rho[j];
-                    let f = kernel.grad_factor_within(r);
-                    num += vj * ((uxj - uxi) * dx + (uzj - uzi) * dz) * f;
-                    den += vj * kernel.w(r);
-                }
-            }
-            *ki = if den > 0.0 { num / den } else { 0.0 };
-        });
+        .for_each(|(i, ki)| *ki = curvature(kernel, ps, cells, &unit, i));
     // (18)
     let Csf {
         normal,
@@ -152,6 +96,82 @@ pub fn surface_tension<K: Kernel>(
             let s = -sigma / ps.rho[i] * k;
             *a = [s * nx, s * nz];
         });
+}
+
+/// n_i of (13) from the raw colours of the fluid neighbours of other phases (0 for walls).
+#[inline(always)]
+fn normal<K: Kernel>(kernel: &K, ps: &Particles, cells: &CellList, i: usize) -> [f64; 2] {
+    let r2max = kernel.support_radius().powi(2);
+    let fluid = |j: usize| ps.kind[j] == Kind::Fluid;
+    if !fluid(i) {
+        return [0.0; 2];
+    }
+    let ci = colour(ps.phase[i]);
+    let (xi, zi) = (ps.x[i], ps.z[i]);
+    let mut nx = 0.0;
+    let mut nz = 0.0;
+    for r in cells.particle_ranges(i) {
+        for j in r {
+            if !fluid(j) || ps.phase[j] == ps.phase[i] {
+                continue;
+            }
+            let (dx, dz) = (xi - ps.x[j], zi - ps.z[j]);
+            let r2 = dx * dx + dz * dz;
+            if r2 >= r2max {
+                continue;
+            }
+            let f = kernel.grad_factor_within(r2.sqrt());
+            let s = ps.mass[j] / ps.rho[j] * (colour(ps.phase[j]) - ci) * f;
+            nx += s * dx;
+            nz += s * dz;
+        }
+    }
+    [nx, nz]
+}
+
+/// κ_i of (17), normalised, from the unit normals `unit` (None where N = 0).
+#[inline(always)]
+fn curvature<K: Kernel>(
+    kernel: &K,
+    ps: &Particles,
+    cells: &CellList,
+    unit: &[Option<[f64; 2]>],
+    i: usize,
+) -> f64 {
+    let r2max = kernel.support_radius().powi(2);
+    let fluid = |j: usize| ps.kind[j] == Kind::Fluid;
+    let Some([uxi, uzi]) = unit[i] else {
+        return 0.0;
+    };
+    if !fluid(i) {
+        return 0.0;
+    }
+    let (xi, zi) = (ps.x[i], ps.z[i]);
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for r in cells.particle_ranges(i) {
+        for j in r {
+            let Some([uxj, uzj]) = unit[j] else { continue };
+            if !fluid(j) {
+                continue;
+            }
+            let (dx, dz) = (xi - ps.x[j], zi - ps.z[j]);
+            let r2 = dx * dx + dz * dz;
+            if r2 >= r2max {
+                continue;
+            }
+            let r = r2.sqrt();
+            let vj = ps.mass[j] / ps.rho[j];
+            let f = kernel.grad_factor_within(r);
+            num += vj * ((uxj - uxi) * dx + (uzj - uzi) * dz) * f;
+            den += vj * kernel.w(r);
+        }
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
 }
 
 /// Morris surface tension as a post-pass term: the three sweeps into

@@ -68,3 +68,52 @@ fn diffusion<U: SchemeUser, T: PairTerm>(params: &Params, user: U, terms: T) -> 
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tests::{params, phase};
+
+    /// Reports the scheme's type, its flags and its Δt limit.
+    struct Describe;
+
+    impl SchemeUser for Describe {
+        type Output = (String, bool, bool, bool, f64);
+        fn run<T: PairTerm, P: PostTerm>(self, terms: T, post: P) -> Self::Output {
+            (
+                std::any::type_name::<(T, P)>().to_string(),
+                T::NEEDS_RHO_MEAN,
+                T::TAKES_WALL_PAIRS,
+                T::WALL_CONTINUITY,
+                terms.dt_limit().min(post.dt_limit()),
+            )
+        }
+    }
+
+    #[test]
+    fn params_pick_the_terms() {
+        let mut p = params(
+            vec![phase(1000.0, 20.0, 1e-3, 0.0)],
+            ViscosityKind::Artificial { alpha: 0.1 },
+        );
+        let (name, rho_mean, takes, dbc, dt) = with_scheme(&p, Describe);
+        assert!(name.contains("ArtificialViscosity") && name.contains("DynamicWalls"));
+        assert!(!name.contains("Molteni") && !name.contains("Fourtakas"));
+        assert!(rho_mean && !takes && dbc && dt == f64::INFINITY);
+
+        p.viscosity = ViscosityKind::Laminar;
+        p.walls = WallModel::Repulsive {
+            still_water_level: 0.0,
+            depth: 1.0,
+        };
+        p.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
+        p.surface_tension = Some(0.07);
+        let (name, rho_mean, takes, dbc, dt) = with_scheme(&p, Describe);
+        assert!(name.contains("LaminarViscosity") && name.contains("RepulsiveWalls"));
+        assert!(name.contains("Fourtakas") && name.contains("MorrisSurfaceTension"));
+        assert!(!rho_mean && takes && !dbc);
+        let lam = 0.125 * p.h * p.h / p.nu_max();
+        let cap = crate::morris2000::capillary_dt(p.rho0_min(), p.h, 0.07);
+        assert_eq!(dt, lam.min(cap));
+    }
+}

@@ -14,10 +14,10 @@ use sph_kernels::WendlandC2;
 use sph_neighbours::Bounds;
 
 /// Lattice spacing of the test sets (m).
-pub(super) const DX: f64 = 0.01;
+pub(crate) const DX: f64 = 0.01;
 
 /// A phase with γ = 7.
-pub(super) fn phase(rho0: f64, c0: f64, mu: f64, pb: f64) -> PhaseParams {
+pub(crate) fn phase(rho0: f64, c0: f64, mu: f64, pb: f64) -> PhaseParams {
     PhaseParams {
         name: format!("rho{rho0}"),
         eos: Tait::new(rho0, c0, 7.0, pb),
@@ -26,7 +26,7 @@ pub(super) fn phase(rho0: f64, c0: f64, mu: f64, pb: f64) -> PhaseParams {
 }
 
 /// Parameters with no gravity, no walls' special models, no filter.
-pub(super) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Params {
+pub(crate) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Params {
     Params {
         dx: DX,
         h: 1.3 * DX,
@@ -44,7 +44,7 @@ pub(super) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Para
 }
 
 /// A fluid particle of lattice volume DX² at (x, z).
-pub(super) fn fluid(x: f64, z: f64, v: (f64, f64), rho: f64, phase: u8) -> NewParticle {
+pub(crate) fn fluid(x: f64, z: f64, v: (f64, f64), rho: f64, phase: u8) -> NewParticle {
     NewParticle {
         x,
         z,
@@ -61,7 +61,7 @@ pub(super) fn fluid(x: f64, z: f64, v: (f64, f64), rho: f64, phase: u8) -> NewPa
 }
 
 /// A fixed boundary particle.
-pub(super) fn wall(x: f64, z: f64, rho: f64) -> NewParticle {
+pub(crate) fn wall(x: f64, z: f64, rho: f64) -> NewParticle {
     NewParticle {
         kind: Kind::Boundary,
         body: FIXED_BODY,
@@ -70,7 +70,7 @@ pub(super) fn wall(x: f64, z: f64, rho: f64) -> NewParticle {
 }
 
 /// A deterministic pseudo-random number in [-1, 1) (64-bit LCG).
-pub(super) fn noise(state: &mut u64) -> f64 {
+pub(crate) fn noise(state: &mut u64) -> f64 {
     *state = state
         .wrapping_mul(6364136223846793005)
         .wrapping_add(1442695040888963407);
@@ -78,7 +78,7 @@ pub(super) fn noise(state: &mut u64) -> f64 {
 }
 
 /// A solver over `ps` with a generous cell-grid limit.
-pub(super) fn solver(ps: Particles, params: Params) -> Solver<WendlandC2> {
+pub(crate) fn solver(ps: Particles, params: Params) -> Solver<WendlandC2> {
     let limit = Bounds {
         xmin: -1.0,
         zmin: -1.0,
@@ -89,7 +89,7 @@ pub(super) fn solver(ps: Particles, params: Params) -> Solver<WendlandC2> {
 }
 
 /// Σ m v (kg m/s per m) over the fluid.
-pub(super) fn momentum(ps: &Particles) -> (f64, f64) {
+pub(crate) fn momentum(ps: &Particles) -> (f64, f64) {
     let mut m = (0.0, 0.0);
     for i in 0..ps.len() {
         if ps.kind[i] == Kind::Fluid {

@@ -1,0 +1,79 @@
+//! [`Stepper`]: what a run loop needs of a solver, so that another backend (another kernel
+//! set-up, a GPU port, a test double) can drive the same loop: advance one step under a
+//! prescribed body motion, and read the state, the time, the step count and the last Δt.
+//!
+//! [`Solver`] implements it by delegating to its own methods and fields. A run loop written
+//! against `S: Stepper` (or `&mut dyn Stepper`) samples between steps only, on
+//! [`Stepper::particles`] after the final stage (24).
+
+use crate::body_motion::BodyMotion;
+use crate::particles::Particles;
+use crate::solver::Solver;
+use sph_kernels::Kernel;
+
+/// One time-stepping backend.
+pub trait Stepper {
+    /// Advances one step with boundary bodies moved by `motion`; returns Δt (s).
+    fn step(&mut self, motion: &dyn BodyMotion) -> f64;
+    /// The particles after the last completed step (in the backend's own order; use `id`).
+    fn particles(&self) -> &Particles;
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// Completed steps.
+    fn steps(&self) -> u64;
+    /// The last Δt (s); 0 before the first step.
+    fn last_dt(&self) -> f64;
+}
+
+impl<K: Kernel> Stepper for Solver<K> {
+    fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
+        Solver::step(self, motion)
+    }
+
+    fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tests::{fluid, params, phase, solver};
+    use crate::{NoBodies, ViscosityKind};
+
+    /// A run loop written against the trait only.
+    fn run_until(s: &mut dyn Stepper, t_end: f64) -> u64 {
+        while s.time() < t_end {
+            s.step(&NoBodies);
+        }
+        s.steps()
+    }
+
+    #[test]
+    fn a_solver_drives_a_generic_run_loop() {
+        let mut ps = Particles::default();
+        ps.push(fluid(0.0, 0.0, (0.1, 0.0), 1000.0, 0));
+        ps.push(fluid(0.011, 0.0, (-0.1, 0.0), 1000.0, 0));
+        let p = params(
+            vec![phase(1000.0, 20.0, 1e-3, 0.0)],
+            ViscosityKind::Artificial { alpha: 0.1 },
+        );
+        let mut s = solver(ps, p);
+        let n = run_until(&mut s, 1e-3);
+        assert!(n > 0 && s.time >= 1e-3 && Stepper::last_dt(&s) > 0.0);
+        assert_eq!(n, s.steps);
+        assert_eq!(Stepper::particles(&s).len(), 2);
+    }
+}
