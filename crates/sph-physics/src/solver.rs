@@ -99,6 +99,12 @@ impl<K: Kernel> Solver<K> {
         &self.rates
     }
 
+    /// Scratch of the last force evaluation: the surface-tension sweeps
+    /// ([`Workspace::csf`], formerly `Rates::csf`).
+    pub fn workspace(&self) -> &Workspace {
+        &self.work
+    }
+
     /// The time step the next step would take, from one force evaluation of the current state
     /// (the state is not advanced; the evaluation is not counted).
     pub fn initial_dt(&mut self) -> f64 {

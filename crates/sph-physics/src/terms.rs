@@ -224,3 +224,52 @@ impl<T: PostTerm> PostTerm for Option<T> {
         self.as_ref().map_or(f64::INFINITY, T::dt_limit)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colagrossi_landrini2003::PressureGradient;
+    use crate::forces::pair_loop;
+    use crate::tests::{fluid, params, phase, DX};
+    use crate::ViscosityKind;
+    use sph_kernels::WendlandC2;
+
+    /// A term defined outside the registry: counts the fluid neighbours within the support
+    /// (the particle itself included) into dρ/dt.
+    struct CountNeighbours;
+
+    impl PairTerm for CountNeighbours {
+        type Own = ();
+        fn own(&self, _: &Home) {}
+        fn fluid_pair(&self, _: &(), _: &Home, _: &Pair, _: &mut Bracket, s: &mut Sums) {
+            s.diff += 1.0;
+        }
+    }
+
+    #[test]
+    fn a_new_term_plugs_into_the_loop() {
+        let mut ps = Particles::default();
+        for i in 0..9 {
+            for k in 0..9 {
+                ps.push(fluid(i as f64 * DX, k as f64 * DX, (0.0, 0.0), 1000.0, 0));
+            }
+        }
+        let p = params(vec![phase(1000.0, 20.0, 0.0, 0.0)], ViscosityKind::Laminar);
+        let kernel = WendlandC2::new(p.h);
+        let b = sph_neighbours::Bounds::of_points(&ps.x, &ps.z, 0.0);
+        let mut cells = CellList::with_reach(b, kernel.support_radius(), 2);
+        let order = cells.sort(&ps.x, &ps.z, &ps.id).to_vec();
+        ps.permute(&order, false);
+        let (mut rates, mut nb) = (Rates::default(), Vec::new());
+        let terms = (PressureGradient, CountNeighbours);
+        pair_loop(&kernel, &p, &ps, &cells, &mut rates, &mut nb, &terms);
+        // Support 2h = 2.6 Δx: 21 lattice points (itself, 4 at 1, 4 at √2, 4 at 2, 8 at √5);
+        // 8 in the quarter plane of a corner.
+        let centre = (0..ps.len()).find(|&i| ps.id[i] == 40).unwrap();
+        assert_eq!(rates.drho[centre], 21.0);
+        let corner = (0..ps.len()).find(|&i| ps.id[i] == 0).unwrap();
+        assert_eq!(rates.drho[corner], 8.0);
+        // No pressure (ρ = ρ0, P_b = 0), no gravity: no acceleration anywhere.
+        assert!(rates.ax.iter().chain(&rates.az).all(|&a| a == 0.0));
+    }
+}
