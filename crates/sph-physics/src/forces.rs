@@ -2,8 +2,7 @@
 //! from its neighbours in the cell list's fixed order, in parallel over particles with no
 //! shared writes, so the result is bitwise the same for any number of threads.
 //!
-//! The loop knows no physics beyond the pair geometry, gravity and the CFL signal speed: the
-//! terms are the types of [`crate::terms`], one per paper, assembled from [`Params`] by
+//! The loop knows no physics beyond the pair geometry and gravity: the terms are the types of [`crate::terms`], one per paper, assembled from [`Params`] by
 //! [`crate::scheme::with_scheme`] into one tuple, for which [`pair_loop`] is monomorphised
 //! (kernel × scheme), then the post terms (surface tension) run.
 //!
@@ -261,30 +260,26 @@ impl<K: Kernel, T: PairTerm> Loop<'_, K, T> {
         };
         let own = self.terms.own(&home);
         let mut s = Sums::default();
-        let mut vs_max = 0.0f64;
         // The particle itself is visited: r = 0 gives no contribution to any sum.
         for r in ranges.iter().cloned() {
             let start = r.start;
             for (k, q) in self.nb[r].iter().enumerate() {
-                if let Some(v) = self.pair(&home, &own, start + k, q, &mut s) {
-                    vs_max = vs_max.max(v);
-                }
+                self.pair(&home, &own, start + k, q, &mut s);
             }
         }
         let (gx, gz) = self.gravity;
-        [s.ax + gx, s.az + gz, me.rho * s.cont + s.diff, vs_max]
+        [s.ax + gx, s.az + gz, me.rho * s.cont + s.diff, s.signal]
     }
 
-    /// Adds the pair (i, j) to `s`; returns its signal speed |h x|, or None beyond the
-    /// support.
+    /// Adds the pair (i, j) to `s` if j is within the support.
     #[inline(always)]
-    fn pair(&self, home: &Home, own: &T::Own, j: usize, q: &Nb, s: &mut Sums) -> Option<f64> {
+    fn pair(&self, home: &Home, own: &T::Own, j: usize, q: &Nb, s: &mut Sums) {
         let me = home.nb;
         let dx = me.x - q.x;
         let dz = me.z - q.z;
         let r2 = dx * dx + dz * dz;
         if r2 >= self.r2max {
-            return None;
+            return;
         }
         let f = self.kernel.grad_factor_within(r2.sqrt());
         let ux = me.vx - q.vx;
@@ -327,7 +322,6 @@ impl<K: Kernel, T: PairTerm> Loop<'_, K, T> {
             s.ax += sc * dx;
             s.az += sc * dz;
         }
-        Some((self.h * xv).abs())
     }
 }
 

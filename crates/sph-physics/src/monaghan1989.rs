@@ -15,7 +15,50 @@ use crate::altomare2017::damping_factor;
 pub use crate::body_motion::{BodyMotion, NoBodies};
 use crate::params::Params;
 use crate::particles::{Kind, Particles, FIXED_BODY};
+use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
 use rayon::prelude::*;
+
+/// The signal speed of Δt_cv as a term of every scheme: max_j |h u_ij·r_ij/(r_ij² + η²)|
+/// over all pairs within the support, walls included (into [`Sums::signal`], then
+/// `Rates::visc_speed`). Boundary particles take theirs in [`crate::crespo2007`].
+#[derive(Clone, Copy, Debug)]
+pub struct SignalSpeed {
+    h: f64,
+}
+
+impl SignalSpeed {
+    /// The term at the case's h.
+    pub fn new(params: &Params) -> Self {
+        SignalSpeed { h: params.h }
+    }
+
+    #[inline(always)]
+    fn add(&self, p: &Pair, s: &mut Sums) {
+        s.signal = s.signal.max((self.h * p.xv).abs());
+    }
+}
+
+impl PairTerm for SignalSpeed {
+    type Own = ();
+
+    #[inline(always)]
+    fn own(&self, _: &Home) {}
+
+    #[inline(always)]
+    fn fluid_pair(&self, _: &(), _: &Home, p: &Pair, _: &mut Bracket, s: &mut Sums) {
+        self.add(p, s);
+    }
+
+    #[inline(always)]
+    fn wall_pair(&self, _: &(), _: &Home, p: &Pair, _: &mut Bracket, s: &mut Sums) {
+        self.add(p, s);
+    }
+
+    #[inline(always)]
+    fn taken_wall_pair(&self, _: &(), _: &Home, p: &Pair, s: &mut Sums) {
+        self.add(p, s);
+    }
+}
 
 /// The stable time step for the rates of the current state (s).
 pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::Rates) -> f64 {

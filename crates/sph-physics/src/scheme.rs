@@ -4,7 +4,7 @@
 //! dispatch and no per-pair test of an option.
 //!
 //! Every scheme has, in this order (the floating-point order of the bracket of eq. 6):
-//! continuity (5'), pressure gradient (6), interface term (8), one viscosity (artificial or
+//! the CFL signal speed, continuity (5'), pressure gradient (6), interface term (8), one viscosity (artificial or
 //! laminar (7)), one wall model (dynamic boundary particles or repulsive walls), and
 //! optionally a density diffusion; then, after the loop, surface tension if σ is set.
 
@@ -13,6 +13,7 @@ use crate::crespo2007::DynamicWalls;
 use crate::fourtakas2019::Fourtakas;
 use crate::grenier2009::InterfaceTerm;
 use crate::molteni_colagrossi2009::MolteniColagrossi;
+use crate::monaghan1989::SignalSpeed;
 use crate::monaghan1992::ArtificialViscosity;
 use crate::monaghan2005::LaminarViscosity;
 use crate::monaghan_kos1999::RepulsiveWalls;
@@ -30,7 +31,12 @@ pub trait SchemeUser {
 
 /// Assembles the scheme of `params` and runs `user` with it.
 pub fn with_scheme<U: SchemeUser>(params: &Params, user: U) -> U::Output {
-    let base = (Continuity, PressureGradient, InterfaceTerm::new(params));
+    let base = (
+        SignalSpeed::new(params),
+        Continuity,
+        PressureGradient,
+        InterfaceTerm::new(params),
+    );
     match params.viscosity {
         ViscosityKind::Artificial { alpha } => walls(
             params,

@@ -89,6 +89,8 @@ pub struct Sums {
     pub cont: f64,
     /// Density rate added as is (kg/m³/s), e.g. density diffusion.
     pub diff: f64,
+    /// The largest signal speed of the CFL condition over the pairs so far (m/s).
+    pub signal: f64,
 }
 
 /// One physical term of the pair loop (see the module documentation).
