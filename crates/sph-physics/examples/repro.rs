@@ -10,13 +10,14 @@
 //!
 //! Cases: (a) single-phase dam break, dynamic walls, artificial viscosity, Shepard every 30
 //! steps, Fourtakas density diffusion (and a Molteni–Colagrossi variant with a free-slip
-//! wall); (b) two-phase water + oil drop, laminar viscosity, interface term, Morris surface
-//! tension, with repulsive walls and with dynamic walls.
+//! wall, and one with a moving piston and no diffusion); (b) two-phase water + oil drop,
+//! laminar viscosity, interface term, Morris surface tension, with repulsive walls and with
+//! dynamic walls.
 
 use sph_kernels::{Kernel, WendlandC2};
 use sph_neighbours::Bounds;
 use sph_physics::{
-    flags, DensityDiffusion, Kind, NewParticle, NoBodies, Params, Particles, PhaseParams, Solver,
+    flags, BodyMotion, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams, Solver,
     Tait, ViscosityKind, WallModel, FIXED_BODY,
 };
 use std::io::Write;
@@ -92,7 +93,20 @@ fn limit(nx: i32, nz: i32) -> Bounds {
     }
 }
 
-fn dam_break(ddt: DensityDiffusion, slip: bool) -> Solver<WendlandC2> {
+/// A piston: body 1 oscillates in x with amplitude 3 mm and period 0.05 s.
+struct Piston;
+
+impl BodyMotion for Piston {
+    fn state(&self, body: u16, x0: f64, z0: f64, t: f64) -> [f64; 4] {
+        if body != 1 {
+            return [x0, z0, 0.0, 0.0];
+        }
+        let (a, w) = (0.003, 2.0 * std::f64::consts::PI / 0.05);
+        [x0 + a * (w * t).sin(), z0, a * w * (w * t).cos(), 0.0]
+    }
+}
+
+fn dam_break(ddt: DensityDiffusion, slip: bool, paddle: bool) -> Solver<WendlandC2> {
     let water = phase("water", 1000.0, 20.0, 1e-3, 0.0);
     let mut ps = Particles::default();
     let (nx, nz) = (60, 40);
@@ -107,6 +121,14 @@ fn dam_break(ddt: DensityDiffusion, slip: bool) -> Solver<WendlandC2> {
         }
     }
     box_walls(&mut ps, nx, nz, 3, 1000.0, slip);
+    if paddle {
+        // The left wall's three layers above the floor become a moving piston (body 1).
+        for i in 0..ps.len() {
+            if ps.kind[i] == Kind::Boundary && ps.x[i] < 0.0 && ps.z[i] > 0.0 {
+                ps.body[i] = 1;
+            }
+        }
+    }
     let params = Params {
         dx: DX,
         h: 1.3 * DX,
@@ -212,11 +234,21 @@ fn main() {
     let cases: Vec<(&str, Builder)> = vec![
         (
             "dam_fourtakas",
-            Box::new(|| dam_break(DensityDiffusion::Fourtakas { delta: 0.1 }, false)),
+            Box::new(|| dam_break(DensityDiffusion::Fourtakas { delta: 0.1 }, false, false)),
         ),
         (
             "dam_molteni_slip",
-            Box::new(|| dam_break(DensityDiffusion::MolteniColagrossi { delta: 0.1 }, true)),
+            Box::new(|| {
+                dam_break(
+                    DensityDiffusion::MolteniColagrossi { delta: 0.1 },
+                    true,
+                    false,
+                )
+            }),
+        ),
+        (
+            "dam_piston_no_ddt",
+            Box::new(|| dam_break(DensityDiffusion::None, false, true)),
         ),
         ("two_phase_repulsive", Box::new(|| two_phase(true))),
         ("two_phase_dynamic", Box::new(|| two_phase(false))),
@@ -226,7 +258,7 @@ fn main() {
         let mut s = make();
         let t0 = std::time::Instant::now();
         for _ in 0..steps {
-            s.step(&NoBodies);
+            s.step(&Piston);
         }
         let secs = t0.elapsed().as_secs_f64();
         total += secs;
