@@ -12,23 +12,51 @@
 //! is integrated like the fluid's (dynamic boundary particles).
 
 use crate::altomare2017::damping_factor;
-use crate::params::{Params, ViscosityKind};
+pub use crate::body_motion::{BodyMotion, NoBodies};
+use crate::params::Params;
 use crate::particles::{Kind, Particles, FIXED_BODY};
+use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
 use rayon::prelude::*;
 
-/// Prescribed motion of boundary bodies (paddles, booms): the position and velocity at time
-/// `t` of a particle of body `body` whose reference position is (x0, z0).
-pub trait BodyMotion: Sync {
-    /// Returns [x, z, vx, vz].
-    fn state(&self, body: u16, x0: f64, z0: f64, t: f64) -> [f64; 4];
+/// The signal speed of Δt_cv as a term of every scheme: max_j |h u_ij·r_ij/(r_ij² + η²)|
+/// over all pairs within the support, walls included (into [`Sums::signal`], then
+/// `Rates::visc_speed`). Boundary particles take theirs in [`crate::crespo2007`].
+#[derive(Clone, Copy, Debug)]
+pub struct SignalSpeed {
+    h: f64,
 }
 
-/// No moving bodies.
-pub struct NoBodies;
+impl SignalSpeed {
+    /// The term at the case's h.
+    pub fn new(params: &Params) -> Self {
+        SignalSpeed { h: params.h }
+    }
 
-impl BodyMotion for NoBodies {
-    fn state(&self, _body: u16, x0: f64, z0: f64, _t: f64) -> [f64; 4] {
-        [x0, z0, 0.0, 0.0]
+    #[inline(always)]
+    fn add(&self, p: &Pair, s: &mut Sums) {
+        s.signal = s.signal.max((self.h * p.xv).abs());
+    }
+}
+
+impl PairTerm for SignalSpeed {
+    type Own = ();
+
+    #[inline(always)]
+    fn own(&self, _: &Home) {}
+
+    #[inline(always)]
+    fn fluid_pair(&self, _: &(), _: &Home, p: &Pair, _: &mut Bracket, s: &mut Sums) {
+        self.add(p, s);
+    }
+
+    #[inline(always)]
+    fn wall_pair(&self, _: &(), _: &Home, p: &Pair, _: &mut Bracket, s: &mut Sums) {
+        self.add(p, s);
+    }
+
+    #[inline(always)]
+    fn taken_wall_pair(&self, _: &(), _: &Home, p: &Pair, s: &mut Sums) {
+        self.add(p, s);
     }
 }
 
@@ -59,18 +87,8 @@ pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::
             || (f64::INFINITY, f64::INFINITY),
             |a, b| (a.0.min(b.0), a.1.min(b.1)),
         );
-    let mut dt = params.cfl * dt_f.min(dt_cv);
-    if let ViscosityKind::Laminar = params.viscosity {
-        let nu = params.nu_max();
-        if nu > 0.0 {
-            dt = dt.min(0.125 * h * h / nu);
-        }
-    }
-    if let Some(sigma) = params.surface_tension {
-        if sigma > 0.0 {
-            dt = dt.min(crate::morris2000::capillary_dt(params.rho0_min(), h, sigma));
-        }
-    }
+    // The terms' own limits (laminar viscosity, surface tension), from the evaluation.
+    let dt = (params.cfl * dt_f.min(dt_cv)).min(rates.dt_limit);
     dt.min(params.dt_max)
 }
 
@@ -141,27 +159,12 @@ pub(crate) fn advance(
                 Stage::CorrectorFinal => 2.0 * r_half - srho[i],
             };
             *rhoi = new_rho;
+            let mut st = [*xi, *zi, *vxi, *vzi];
             match kind[i] {
                 Kind::Fluid => {
-                    let ux_half = svx[i] + half * rates.ax[i];
-                    let uz_half = svz[i] + half * rates.az[i];
-                    match stage {
-                        Stage::Predictor => {
-                            *xi = sx[i] + half * svx[i];
-                            *zi = sz[i] + half * svz[i];
-                            *vxi = ux_half;
-                            *vzi = uz_half;
-                        }
-                        Stage::CorrectorFinal => {
-                            let x_half = sx[i] + half * ux_half;
-                            let z_half = sz[i] + half * uz_half;
-                            *xi = 2.0 * x_half - sx[i];
-                            *zi = 2.0 * z_half - sz[i];
-                            let damp = damping_factor(&params.damping, *xi, dt);
-                            *vxi = (2.0 * ux_half - svx[i]) * damp;
-                            *vzi = (2.0 * uz_half - svz[i]) * damp;
-                        }
-                    }
+                    let saved = [sx[i], sz[i], svx[i], svz[i]];
+                    let a = [rates.ax[i], rates.az[i]];
+                    st = advance_fluid(saved, a, half, dt, stage, &params.damping);
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
@@ -172,15 +175,40 @@ pub(crate) fn advance(
                     }
                     let new_rho = *rhoi;
                     if body[i] != FIXED_BODY {
-                        let [bx, bz, bvx, bvz] =
-                            motion.state(body[i], x0[id[i] as usize], z0[id[i] as usize], t_target);
-                        *xi = bx;
-                        *zi = bz;
-                        *vxi = bvx;
-                        *vzi = bvz;
+                        let k = id[i] as usize;
+                        st = motion.state(body[i], x0[k], z0[k], t_target);
                     }
                     *pi = eos[0].pressure(new_rho);
                 }
             }
+            [*xi, *zi, *vxi, *vzi] = st;
         });
+}
+
+/// A fluid particle's [x, z, vx, vz] after the stage, from its saved state and acceleration.
+#[inline(always)]
+fn advance_fluid(
+    saved: [f64; 4],
+    a: [f64; 2],
+    half: f64,
+    dt: f64,
+    stage: Stage,
+    damping: &[crate::altomare2017::DampingZone],
+) -> [f64; 4] {
+    let [sx, sz, svx, svz] = saved;
+    let ux_half = svx + half * a[0];
+    let uz_half = svz + half * a[1];
+    match stage {
+        Stage::Predictor => [sx + half * svx, sz + half * svz, ux_half, uz_half],
+        Stage::CorrectorFinal => {
+            let x_half = sx + half * ux_half;
+            let z_half = sz + half * uz_half;
+            let x = 2.0 * x_half - sx;
+            let z = 2.0 * z_half - sz;
+            let damp = damping_factor(damping, x, dt);
+            let vx = (2.0 * ux_half - svx) * damp;
+            let vz = (2.0 * uz_half - svz) * damp;
+            [x, z, vx, vz]
+        }
+    }
 }
