@@ -97,7 +97,7 @@ macro_rules! particle_arrays {
             /// Calls `f(name, indexing, array)` for every per-particle array, in the order of
             /// [`Particles::ARRAYS`]: the hook for writers of checkpoints and VTU files, which
             /// then need no list of their own.
-            pub fn for_each_array<F: FnMut(&'static str, Indexing, Array<'_>)>(&self, mut f: F) {
+            pub fn for_each_array<'a, F: FnMut(&'static str, Indexing, Array<'a>)>(&'a self, mut f: F) {
                 $( f(stringify!($p), Indexing::Position, (&self.$p[..]).into()); )*
                 $( f(stringify!($d), Indexing::Id, (&self.$d[..]).into()); )*
             }

@@ -10,6 +10,7 @@ use crate::output::csv::CsvTable;
 use crate::recorders::RecorderState;
 use serde::{Deserialize, Serialize};
 use sph_case::Case;
+use sph_physics::particles::{Array, ArrayMut};
 use sph_physics::{Kind, Particles};
 use std::path::Path;
 
@@ -52,6 +53,8 @@ struct Header {
     next_vtu: f64,
     vtu_index: usize,
     pvd: Vec<(f64, String)>,
+    /// The names of the particle arrays that follow the header, in order.
+    arrays: Vec<String>,
     /// Per recorder: file, table, extra state.
     recorders: Vec<(String, StoredTable, Vec<Vec<u8>>)>,
 }
@@ -68,12 +71,6 @@ fn case_key(case: &Case) -> serde_json::Value {
     v
 }
 
-fn f64s(out: &mut Vec<u8>, v: &[f64]) {
-    for x in v {
-        out.extend_from_slice(&x.to_le_bytes());
-    }
-}
-
 /// Writes a checkpoint atomically.
 pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
     let ps = &c.particles;
@@ -88,6 +85,10 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
         next_vtu: c.next_vtu,
         vtu_index: c.vtu_index,
         pvd: c.pvd_entries.clone(),
+        arrays: Particles::ARRAYS
+            .iter()
+            .map(|a| a.name.to_string())
+            .collect(),
         recorders: c
             .recorders
             .iter()
@@ -108,20 +109,20 @@ pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(hj.len() as u64).to_le_bytes());
     out.extend_from_slice(&hj);
-    for v in [
-        &ps.x, &ps.z, &ps.vx, &ps.vz, &ps.rho, &ps.p, &ps.mass, &ps.x0, &ps.z0, &ps.nx, &ps.nz,
-    ] {
-        f64s(&mut out, v);
-    }
-    out.extend_from_slice(&ps.phase);
-    out.extend(ps.kind.iter().map(|&k| k as u8));
-    out.extend_from_slice(&ps.flags);
-    for b in &ps.body {
-        out.extend_from_slice(&b.to_le_bytes());
-    }
-    for i in &ps.id {
-        out.extend_from_slice(&i.to_le_bytes());
-    }
+    // every per-particle array, in the order of `Particles::ARRAYS`, as raw little-endian bits
+    ps.for_each_array(|_, _, array| match array {
+        Array::F64(v) => v
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+        Array::U8(v) => out.extend_from_slice(v),
+        Array::U16(v) => v
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+        Array::U32(v) => v
+            .iter()
+            .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+        Array::Kind(v) => out.extend(v.iter().map(|&k| k as u8)),
+    });
     write_atomic_bytes(path, &out).map_err(io_at("writing", path))
 }
 
@@ -176,36 +177,18 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
             "written for a different case (only time.end may change on restart)",
         ));
     }
-    let n = header.n;
-    let mut ps = Particles::default();
-    ps.x = r.f64s(n)?;
-    ps.z = r.f64s(n)?;
-    ps.vx = r.f64s(n)?;
-    ps.vz = r.f64s(n)?;
-    ps.rho = r.f64s(n)?;
-    ps.p = r.f64s(n)?;
-    ps.mass = r.f64s(n)?;
-    ps.x0 = r.f64s(n)?;
-    ps.z0 = r.f64s(n)?;
-    ps.nx = r.f64s(n)?;
-    ps.nz = r.f64s(n)?;
-    ps.phase = r.take(n)?.to_vec();
-    ps.kind = r
-        .take(n)?
-        .iter()
-        .map(|&k| if k == 0 { Kind::Fluid } else { Kind::Boundary })
-        .collect();
-    ps.flags = r.take(n)?.to_vec();
-    ps.body = r
-        .items(n, 2)?
-        .chunks_exact(2)
-        .map(|c| u16::from_le_bytes([c[0], c[1]]))
-        .collect();
-    ps.id = r
-        .items(n, 4)?
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let names: Vec<&str> = Particles::ARRAYS.iter().map(|a| a.name).collect();
+    if header.arrays != names {
+        return Err(refused(
+            path,
+            &format!(
+                "holds the arrays {:?}, this version of boomsph has {names:?}",
+                header.arrays
+            ),
+        ));
+    }
+    let ps = read_particles(&mut r, header.n)?;
+    check_particles(&ps, case).map_err(|reason| refused(path, &reason))?;
     Ok(Checkpoint {
         particles: ps,
         time: header.time,
@@ -226,6 +209,85 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
             .collect(),
         pvd_entries: header.pvd,
     })
+}
+
+/// The particle arrays of `n` particles, in the order of `Particles::ARRAYS`.
+fn read_particles(r: &mut Reader, n: usize) -> Result<Particles> {
+    let mut ps = Particles::default();
+    let mut result: Result<()> = Ok(());
+    ps.for_each_array_mut(|_, _, array| {
+        if result.is_err() {
+            return;
+        }
+        result = (|| {
+            match array {
+                ArrayMut::F64(v) => *v = r.f64s(n)?,
+                ArrayMut::U8(v) => *v = r.take(n)?.to_vec(),
+                ArrayMut::U16(v) => {
+                    *v = r
+                        .items(n, 2)?
+                        .chunks_exact(2)
+                        .map(|c| u16::from_le_bytes([c[0], c[1]]))
+                        .collect()
+                }
+                ArrayMut::U32(v) => {
+                    *v = r
+                        .items(n, 4)?
+                        .chunks_exact(4)
+                        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                        .collect()
+                }
+                ArrayMut::Kind(v) => {
+                    let path = r.path;
+                    let bytes = r.take(n)?;
+                    if let Some(k) = bytes.iter().find(|&&k| k > 1) {
+                        return Err(refused(
+                            path,
+                            &format!("particle kind byte {k} (0 fluid, 1 boundary)"),
+                        ));
+                    }
+                    *v = bytes
+                        .iter()
+                        .map(|&k| if k == 0 { Kind::Fluid } else { Kind::Boundary })
+                        .collect()
+                }
+            }
+            Ok(())
+        })();
+    });
+    result?;
+    if r.at != r.b.len() {
+        return Err(refused(r.path, "longer than its particle count says"));
+    }
+    Ok(ps)
+}
+
+/// Refuses particle data no run of `case` could have written: ids that are not a permutation
+/// of 0..n, a phase or body index the case does not have.
+fn check_particles(ps: &Particles, case: &Case) -> std::result::Result<(), String> {
+    let n = ps.len();
+    let mut seen = vec![false; n];
+    for &id in &ps.id {
+        match seen.get_mut(id as usize) {
+            Some(s) if !*s => *s = true,
+            _ => {
+                return Err(format!(
+                    "particle id {id} is out of range 0..{n} or repeated"
+                ))
+            }
+        }
+    }
+    let phases = case.fluid.phases.len();
+    if let Some(&p) = ps.phase.iter().find(|&&p| usize::from(p) >= phases) {
+        return Err(format!("phase index {p}, but the case has {phases} phases"));
+    }
+    let bodies = case.geometry.paddles.len() + case.geometry.booms.len();
+    if let Some(&b) = ps.body.iter().find(|&&b| usize::from(b) > bodies) {
+        return Err(format!(
+            "body index {b}, but the case has {bodies} moving bodies"
+        ));
+    }
+    Ok(())
 }
 
 fn refused(path: &Path, reason: &str) -> SimError {

@@ -12,6 +12,7 @@ use crate::output::summary::{peak_memory_bytes, Summary};
 use crate::output::vtu::{write_vtu, Frame, Pvd};
 use sph_case::Case;
 use sph_kernels::{with_kernel, Kernel};
+use sph_physics::particles::Indexing;
 use sph_physics::{Particles, Solver};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -496,8 +497,21 @@ fn write_oil_profile(out: &Path, ps: &Particles, built: &Built) -> Result<()> {
     Ok(())
 }
 
+/// The frame's fixed arrays (points, velocity, density, pressure, phase, kind, id, body)
+/// have their VTU names; every other position-indexed array of [`Particles::ARRAYS`] follows
+/// under its field name.
+const VTU_FIXED: [&str; 10] = [
+    "x", "z", "vx", "vz", "rho", "p", "phase", "kind", "id", "body",
+];
+
 fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
     let kind: Vec<u8> = ps.kind.iter().map(|&k| k as u8).collect();
+    let mut extra = Vec::new();
+    ps.for_each_array(|name, indexing, array| {
+        if indexing == Indexing::Position && !VTU_FIXED.contains(&name) {
+            extra.push((name, array));
+        }
+    });
     let frame = Frame {
         x: &ps.x,
         z: &ps.z,
@@ -509,6 +523,7 @@ fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
         kind: &kind,
         id: &ps.id,
         body: &ps.body,
+        extra: &extra,
     };
     write_vtu(path, &frame, t).map_err(io_at("writing", path))
 }

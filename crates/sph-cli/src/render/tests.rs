@@ -61,6 +61,7 @@ fn write_frame(path: &Path, parts: &[(f64, f64, u8, u8, u16)], t: f64) {
         kind: &kind,
         id: &id,
         body: &body,
+        extra: &[],
     };
     write_vtu(path, &frame, t).unwrap();
 }

@@ -19,6 +19,30 @@ use vtkio::model::{
 };
 
 use super::atomic::write_atomic_string;
+use sph_physics::particles::Array;
+
+fn array_len(a: &Array) -> usize {
+    match a {
+        Array::F64(v) => v.len(),
+        Array::U8(v) => v.len(),
+        Array::U16(v) => v.len(),
+        Array::U32(v) => v.len(),
+        Array::Kind(v) => v.len(),
+    }
+}
+
+/// A VTK point-data attribute of one extra array.
+fn attribute(name: &str, a: &Array) -> Attribute {
+    match a {
+        Array::F64(v) => Attribute::scalars(name, 1).with_data(v.to_vec()),
+        Array::U8(v) => Attribute::generic(name, 1).with_data(v.to_vec()),
+        Array::U16(v) => Attribute::generic(name, 1).with_data(v.to_vec()),
+        Array::U32(v) => Attribute::generic(name, 1).with_data(v.to_vec()),
+        Array::Kind(v) => {
+            Attribute::generic(name, 1).with_data(v.iter().map(|&k| k as u8).collect::<Vec<u8>>())
+        }
+    }
+}
 
 /// Borrowed per-particle arrays of one output frame; all slices must have the same length.
 #[derive(Debug, Clone, Copy)]
@@ -44,6 +68,10 @@ pub struct Frame<'a> {
     /// Rigid body of each boundary particle: 0 fixed walls, 1.. the paddles then the booms in
     /// case order; 0 for fluid.
     pub body: &'a [u16],
+    /// Further per-particle arrays, written under their own names (a run passes every
+    /// position-indexed array of [`sph_physics::Particles::ARRAYS`] not named above, so a new
+    /// array reaches the VTU files with no change here).
+    pub extra: &'a [(&'static str, Array<'a>)],
 }
 
 impl Frame<'_> {
@@ -61,6 +89,8 @@ impl Frame<'_> {
             ("id", self.id.len()),
             ("body", self.body.len()),
         ];
+        let extra = self.extra.iter().map(|(name, a)| (*name, array_len(a)));
+        let lens = lens.into_iter().chain(extra);
         for (name, len) in lens {
             if len != n {
                 return Err(io::Error::new(
@@ -125,7 +155,10 @@ fn vtu_string(frame: &Frame, time: f64) -> io::Result<String> {
                     Attribute::generic("kind", 1).with_data(frame.kind.to_vec()),
                     Attribute::generic("id", 1).with_data(frame.id.to_vec()),
                     Attribute::generic("body", 1).with_data(frame.body.to_vec()),
-                ],
+                ]
+                .into_iter()
+                .chain(frame.extra.iter().map(|(name, a)| attribute(name, a)))
+                .collect(),
                 cell: Vec::new(),
             },
         }),
@@ -295,6 +328,7 @@ mod tests {
                 kind: &self.kind,
                 id: &self.id,
                 body: &self.body,
+                extra: &[],
             }
         }
     }
@@ -400,6 +434,7 @@ mod tests {
             kind: &[],
             id: &[],
             body: &[],
+            extra: &[],
         };
         write_vtu(&path, &frame, 0.0).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
