@@ -5,17 +5,31 @@
 //! reference (the experiment's gate did not vanish at once).
 
 use super::phases::interp;
-use super::{Check, Ctx, Metric, Outcome};
-use anyhow::{Context, Result};
-use sph_cli::plot::{line_plot, Series, Style};
+use super::{Bound, ByResolution, Ctx, Outcome, Plot};
+use anyhow::Result;
+use sph_cli::plot::{Series, Style};
 use sph_physics::{Kind, Particles};
-use sph_sim::output::csv::{read_csv, CsvTable};
-use sph_sim::{run, RunOptions, Sample};
+use sph_sim::output::csv::CsvTable;
+use sph_sim::Sample;
 
 /// Column width a (m): 2.25 in.
 const A: f64 = 0.05715;
 /// Tank length in units of a.
 const TANK: f64 = 10.0;
+
+/// The largest time offset T0 fitted to the reference.
+const T0_MAX: f64 = 0.4;
+/// The step of the T0 search.
+const T0_STEP: f64 = 0.001;
+
+/// The mean absolute error of the surge front (in a) with the fitted T0.
+const MAE: ByResolution = ByResolution {
+    full: Bound::at_most("surge-front MAE with fitted T0", 0.15, ""),
+    coarse: Bound::at_most("surge-front MAE with fitted T0", 0.5, ""),
+};
+
+/// The reference points the MAE must cover.
+const POINTS: Bound = Bound::at_least("reference points used", 8.0, "");
 
 /// Surge front x (m), or NaN when no fluid is near the bed.
 pub fn surge_front(ps: &Particles, dx: f64, support: f64) -> f64 {
@@ -58,16 +72,28 @@ pub fn mae(sim: &[(f64, f64)], reference: &[(f64, f64)], t0: f64) -> (f64, usize
     (if n > 0 { s / n as f64 } else { f64::NAN }, n)
 }
 
-pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+/// The best T0 in [0, T0_MAX]: (MAE, T0, points used).
+fn fit_t0(sim: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64, usize) {
+    let mut best = (f64::INFINITY, 0.0, 0usize);
+    for k in 0..=(T0_MAX / T0_STEP).round() as usize {
+        let t0 = k as f64 * T0_STEP;
+        let (m, n) = mae(sim, reference, t0);
+        if m < best.0 {
+            best = (m, t0, n);
+        }
+    }
+    best
+}
+
+/// Runs the case; the surge front (T, Z) at every sample where there is one.
+fn surge(ctx: &Ctx) -> Result<(sph_sim::RunReport, Vec<(f64, f64)>)> {
     let case = &ctx.case;
     let dx = case.fluid.dx;
     let g = -case.gravity.1;
     let support = case.fluid.kernel.support() * case.fluid.h_factor * dx;
     let tscale = (2.0 * g / A).sqrt();
-    let mut opts = RunOptions::new(ctx.dir.join("run"));
-    opts.threads = ctx.threads;
     let mut sim: Vec<(f64, f64)> = Vec::new();
-    let report = run(case, &opts, &mut |s: &Sample| {
+    let report = ctx.run_in(case, "run", &mut |s: &Sample| {
         let x = surge_front(s.particles, dx, support);
         if x.is_finite() {
             sim.push((s.t * tscale, x / A));
@@ -78,81 +104,68 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         table.push(vec![t, z]);
     }
     table.write(&ctx.dir.join("surge_front.csv"))?;
-    let path = ctx.reference("martin_moyce1952_surge_a2.25in.csv");
-    let (_, rows) = read_csv(&path).with_context(|| format!("reading {}", path.display()))?;
-    let reference: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
+    Ok((report, sim))
+}
 
+pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+    let (report, sim) = surge(ctx)?;
+    let rows = ctx.read_reference("martin_moyce1952_surge_a2.25in.csv")?;
+    let reference: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
     let (mae0, n0) = mae(&sim, &reference, 0.0);
-    let mut best = (f64::INFINITY, 0.0, 0usize);
-    for k in 0..=400 {
-        let t0 = k as f64 * 0.001;
-        let (m, n) = mae(&sim, &reference, t0);
-        if m < best.0 {
-            best = (m, t0, n);
-        }
-    }
-    let (mae_fit, t0_fit, nfit) = best;
-    let mut out = Outcome {
-        summary: Some(report.summary.clone()),
-        ..Default::default()
-    };
-    out.metrics.push(Metric::new(
-        "surge_mae_fitted_t0",
-        mae_fit,
-        "a",
-        2,
-        "≤ 0.15 at --full (CI coarse: ≤ 0.5)",
-    ));
-    out.metrics.push(Metric::new(
+    let (mae_fit, t0_fit, nfit) = fit_t0(&sim, &reference);
+    let mut out = Outcome::new(report.summary.clone());
+    out.metric("surge_mae_fitted_t0", mae_fit, "a", 2, &MAE.targets(""));
+    out.metric(
         "fitted_t0",
         t0_fit,
         "",
         2,
-        "in [0, 0.4]; other codes ≈ 0.175",
-    ));
-    out.metrics
-        .push(Metric::new("surge_mae_t0_zero", mae0, "a", 2, "reported"));
-    out.metrics.push(Metric::new(
+        &format!("in [0, {T0_MAX}]; other codes ≈ 0.175"),
+    );
+    out.metric("surge_mae_t0_zero", mae0, "a", 2, "reported");
+    out.metric(
         "reference_points_used",
         nfit as f64,
         "",
         0,
-        "points with Z < 9 covered by the run",
-    ));
-    let bound = if ctx.full { 0.15 } else { 0.5 };
-    out.checks.push(Check::new(
-        format!("surge-front MAE with fitted T0 ≤ {bound}: {mae_fit:.3} (T0 = {t0_fit:.3}, {nfit} points)"),
-        mae_fit <= bound && nfit >= 8,
-    ));
+        &format!("points with Z < {} covered by the run", TANK - 1.0),
+    );
+    let bound = MAE.at(ctx.full);
+    out.check(
+        format!(
+            "{}: {mae_fit:.3} (T0 = {t0_fit:.3}, {nfit} points, {})",
+            bound.describe(),
+            POINTS.limit()
+        ),
+        bound.check(mae_fit) && POINTS.check(nfit as f64),
+    );
     out.notes.push(format!(
         "MAE with T0 = 0: {mae0:.3} over {n0} points. The reference is Martin & Moyce (1952), Fig. 3, n² = 2, a = 2.25 in, digitised (cases/reference/)."
     ));
-    line_plot(
-        &ctx.dir.join("surge_front.png"),
-        "Dam break, n² = 2: surge front",
-        "T = t √(2g/a)",
-        "Z = x / a",
-        &[
-            Series {
-                label: format!("SPH, dx = a/{:.0}", A / dx),
-                points: sim.clone(),
-                style: Style::Line,
-            },
-            Series {
-                label: "Martin & Moyce (1952)".into(),
-                points: reference.clone(),
-                style: Style::Markers,
-            },
-            Series {
-                label: format!("Martin & Moyce, T − {t0_fit:.3}"),
-                points: reference.iter().map(|&(t, z)| (t - t0_fit, z)).collect(),
-                style: Style::Dashed,
-            },
-        ],
-    )?;
-    out.plots.push((
-        "Surge front against Martin & Moyce (1952)".into(),
-        "surge_front.png".into(),
-    ));
+    let plot = Plot {
+        file: "surge_front.png",
+        caption: "Surge front against Martin & Moyce (1952)",
+        title: "Dam break, n² = 2: surge front",
+        x: "T = t √(2g/a)",
+        y: "Z = x / a",
+    };
+    let series = [
+        Series {
+            label: format!("SPH, dx = a/{:.0}", A / ctx.case.fluid.dx),
+            points: sim,
+            style: Style::Line,
+        },
+        Series {
+            label: "Martin & Moyce (1952)".into(),
+            points: reference.clone(),
+            style: Style::Markers,
+        },
+        Series {
+            label: format!("Martin & Moyce, T − {t0_fit:.3}"),
+            points: reference.iter().map(|&(t, z)| (t - t0_fit, z)).collect(),
+            style: Style::Dashed,
+        },
+    ];
+    out.plot(ctx, plot, &series)?;
     Ok(out)
 }

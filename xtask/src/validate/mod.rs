@@ -3,6 +3,7 @@
 //! checks the metrics two ways: an insta snapshot of the metrics rounded to what is physically
 //! meaningful (catches change) and physical bounds (catch wrongness).
 
+mod bound;
 mod dam_break;
 mod hydrostatic;
 mod hysing;
@@ -15,11 +16,12 @@ mod square_droplet;
 mod towing;
 mod waves;
 
-pub use report::{Check, Metric, Outcome};
+pub use bound::{Bound, ByResolution};
+pub use report::{Check, Metric, Outcome, Plot};
 
 use anyhow::{Context, Result};
 use sph_case::{apply_overrides, load_case, Case};
-use sph_sim::{run as run_case, RunOptions, RunReport};
+use sph_sim::{run as run_case, RunOptions, RunReport, Sample};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -184,9 +186,32 @@ impl Ctx {
             );
             return Ok(report);
         }
-        let mut opts = RunOptions::new(self.dir.join("run"));
-        opts.threads = self.threads;
-        run_case(case, &opts, &mut |_| {})
+        self.run_in(case, "run", &mut |_| {})
+    }
+
+    /// Runs `case` into `dir/<sub>` at the requested threads, `sample` called at every
+    /// sample.
+    pub fn run_in(
+        &self,
+        case: &Case,
+        sub: &str,
+        sample: &mut (dyn FnMut(&Sample) + Send),
+    ) -> Result<RunReport> {
+        run_into(case, &self.dir.join(sub), self.threads, sample)
+    }
+
+    /// The requested threads, or all cores.
+    pub fn threads_or_cores(&self) -> usize {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        self.threads.unwrap_or(cores).max(1)
+    }
+
+    /// The rows of a reference data file under cases/reference/.
+    pub fn read_reference(&self, file: &str) -> Result<Vec<Vec<f64>>> {
+        let path = self.reference(file);
+        let (_, rows) = sph_sim::output::csv::read_csv(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        Ok(rows)
     }
 
     /// Path of a reference data file under cases/reference/.
@@ -203,6 +228,23 @@ pub fn root() -> PathBuf {
         .to_path_buf()
 }
 
+/// Runs `case` into `dir` on `threads` (default: all cores), `sample` called at every sample.
+pub fn run_into(
+    case: &Case,
+    dir: &Path,
+    threads: Option<usize>,
+    sample: &mut (dyn FnMut(&Sample) + Send),
+) -> Result<RunReport> {
+    let mut opts = RunOptions::new(dir);
+    opts.threads = threads;
+    run_case(case, &opts, sample)
+}
+
+/// `case` with the `FIELD=VALUE` overrides `sets` applied, as `sph run --set`.
+pub fn with_sets(case: &Case, sets: &[String]) -> Result<Case> {
+    apply_overrides(case, sets).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
 /// Loads `cases/<name>.ron`, its spacing multiplied by `coarsen` unless `full`.
 pub fn load(name: &str, full: bool, coarsen: f64) -> Result<Case> {
     let path = root().join("cases").join(format!("{name}.ron"));
@@ -211,7 +253,7 @@ pub fn load(name: &str, full: bool, coarsen: f64) -> Result<Case> {
         return Ok(case);
     }
     let dx = case.fluid.dx * coarsen;
-    apply_overrides(&case, &[format!("fluid.dx={dx}")]).map_err(|e| anyhow::anyhow!("{e}"))
+    with_sets(&case, &[format!("fluid.dx={dx}")])
 }
 
 /// What `cargo xtask validate` was asked to do.
@@ -229,9 +271,10 @@ pub struct Request {
     pub reuse: Option<PathBuf>,
 }
 
-/// Runs the requested cases. Returns whether every check passed.
-pub fn run(req: &Request) -> Result<bool> {
-    let (names, full, threads) = (&req.names, req.full, req.threads);
+/// Refuses a request that names an unknown case, or `--reuse` without exactly one reusable
+/// case.
+fn check_request(req: &Request) -> Result<()> {
+    let names = &req.names;
     if let Some(dir) = &req.reuse {
         let reusable: Vec<&str> = CASES
             .iter()
@@ -254,63 +297,78 @@ pub fn run(req: &Request) -> Result<bool> {
             );
         }
     }
+    Ok(())
+}
+
+/// Whether `vc` is to run: named, or in the default set when none is named.
+fn selected(vc: &ValidationCase, names: &[String]) -> bool {
+    if names.is_empty() && !vc.default {
+        eprintln!(
+            "skip {} (not in the default set: run `cargo xtask validate {}`)",
+            vc.name, vc.name
+        );
+        return false;
+    }
+    names.is_empty() || names.iter().any(|n| n == vc.name)
+}
+
+/// Runs one case and writes its report; returns whether it passed and its summary line.
+fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, String)> {
+    let full = req.full;
+    let dir = root.join("target").join("validation").join(vc.name);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let case = with_sets(&load(vc.file, full, vc.coarsen)?, &req.sets)?;
+    eprintln!(
+        "validate {} ({}, dx = {} m)",
+        vc.name,
+        if full { "full" } else { "coarse" },
+        case.fluid.dx
+    );
+    let t0 = Instant::now();
+    let ctx = Ctx {
+        case,
+        full,
+        threads: req.threads,
+        dir: dir.clone(),
+        coarsen: if full { 1.0 } else { vc.coarsen },
+        root: root.to_path_buf(),
+        reuse: req.reuse.clone(),
+        sets: req.sets.clone(),
+    };
+    let outcome = (vc.run)(&ctx).with_context(|| format!("validation case {}", vc.name))?;
+    let wall = t0.elapsed().as_secs_f64();
+    let ok = report::finish(vc.name, &ctx, &outcome, wall)?;
+    // one run in run/, or several in sub-folders of the case's folder
+    let pvd = ctx
+        .reuse
+        .as_ref()
+        .unwrap_or(&dir.join("run"))
+        .join("particles.pvd");
+    let paraview = if pvd.exists() {
+        pvd.display().to_string()
+    } else {
+        format!("{}/*/particles.pvd", dir.display())
+    };
+    let line = format!(
+        "{:<14} {}  ({:.0} s)  report: {}  ParaView: {paraview}",
+        vc.name,
+        if ok { "PASS" } else { "FAIL" },
+        wall,
+        dir.join("report.md").display(),
+    );
+    Ok((ok, line))
+}
+
+/// Runs the requested cases. Returns whether every check passed.
+pub fn run(req: &Request) -> Result<bool> {
+    check_request(req)?;
     let root = root();
     let mut all_ok = true;
     let mut lines = Vec::new();
-    for vc in CASES {
-        if names.is_empty() && !vc.default {
-            eprintln!(
-                "skip {} (not in the default set: run `cargo xtask validate {}`)",
-                vc.name, vc.name
-            );
-            continue;
-        }
-        if !names.is_empty() && !names.iter().any(|n| n == vc.name) {
-            continue;
-        }
-        let dir = root.join("target").join("validation").join(vc.name);
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let case = apply_overrides(&load(vc.file, full, vc.coarsen)?, &req.sets)
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
-        eprintln!(
-            "validate {} ({}, dx = {} m)",
-            vc.name,
-            if full { "full" } else { "coarse" },
-            case.fluid.dx
-        );
-        let t0 = Instant::now();
-        let ctx = Ctx {
-            case,
-            full,
-            threads,
-            dir: dir.clone(),
-            coarsen: if full { 1.0 } else { vc.coarsen },
-            root: root.clone(),
-            reuse: req.reuse.clone(),
-            sets: req.sets.clone(),
-        };
-        let outcome = (vc.run)(&ctx).with_context(|| format!("validation case {}", vc.name))?;
-        let wall = t0.elapsed().as_secs_f64();
-        let ok = report::finish(vc.name, &ctx, &outcome, wall)?;
+    for vc in CASES.iter().filter(|vc| selected(vc, &req.names)) {
+        let (ok, line) = run_one(vc, req, &root)?;
         all_ok &= ok;
-        // one run in run/, or several in sub-folders of the case's folder
-        let pvd = ctx
-            .reuse
-            .as_ref()
-            .unwrap_or(&dir.join("run"))
-            .join("particles.pvd");
-        let paraview = if pvd.exists() {
-            pvd.display().to_string()
-        } else {
-            format!("{}/*/particles.pvd", dir.display())
-        };
-        lines.push(format!(
-            "{:<14} {}  ({:.0} s)  report: {}  ParaView: {paraview}",
-            vc.name,
-            if ok { "PASS" } else { "FAIL" },
-            wall,
-            dir.join("report.md").display(),
-        ));
+        lines.push(line);
     }
     println!();
     for l in &lines {

@@ -2,6 +2,7 @@
 
 use super::Ctx;
 use anyhow::Result;
+use sph_cli::plot::{line_plot, Series};
 use sph_sim::output::atomic::write_atomic_string;
 use sph_sim::output::summary::Summary;
 use std::fmt::Write;
@@ -68,6 +69,57 @@ pub struct Outcome {
     pub summary: Option<Summary>,
 }
 
+/// A plot of a case: its file in the case's folder, the report's caption, and the figure's
+/// title and axis labels.
+#[derive(Clone, Copy, Debug)]
+pub struct Plot<'a> {
+    /// File name in the case's folder.
+    pub file: &'a str,
+    /// The report's caption.
+    pub caption: &'a str,
+    /// The figure's title.
+    pub title: &'a str,
+    /// The x axis label.
+    pub x: &'a str,
+    /// The y axis label.
+    pub y: &'a str,
+}
+
+impl Outcome {
+    /// An outcome of a run with this summary, nothing measured yet.
+    pub fn new(summary: Summary) -> Self {
+        Outcome {
+            summary: Some(summary),
+            ..Default::default()
+        }
+    }
+
+    /// Adds a metric.
+    pub fn metric(
+        &mut self,
+        name: &str,
+        value: f64,
+        unit: &'static str,
+        decimals: usize,
+        target: &str,
+    ) {
+        self.metrics
+            .push(Metric::new(name, value, unit, decimals, target));
+    }
+
+    /// Adds a check.
+    pub fn check(&mut self, what: impl Into<String>, passed: bool) {
+        self.checks.push(Check::new(what, passed));
+    }
+
+    /// Draws `series` into the case's folder and adds the plot to the report.
+    pub fn plot(&mut self, ctx: &Ctx, p: Plot, series: &[Series]) -> Result<()> {
+        line_plot(&ctx.dir.join(p.file), p.title, p.x, p.y, series)?;
+        self.plots.push((p.caption.into(), p.file.into()));
+        Ok(())
+    }
+}
+
 fn rounded(m: &Metric) -> String {
     if !m.value.is_finite() {
         return format!("{}", m.value);
@@ -84,9 +136,8 @@ fn rounded(m: &Metric) -> String {
     }
 }
 
-/// Writes the report, compares the snapshot, and returns whether every check passed.
-pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
-    let res = if ctx.full { "full" } else { "coarse" };
+/// The snapshot's text: one `name = value unit` line a metric, rounded.
+fn snapshot_text(out: &Outcome) -> String {
     let mut snap = String::new();
     for m in &out.metrics {
         let _ = writeln!(
@@ -98,9 +149,12 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
             m.unit
         );
     }
-    let snap_name = format!("{name}-{res}");
+    snap
+}
+
+/// Compares `text` with `xtask/snapshots/<snap_name>.snap`; whether it is unchanged.
+fn snapshot_matches(ctx: &Ctx, snap_name: String, text: String) -> bool {
     let snap_dir = ctx.root.join("xtask").join("snapshots");
-    let snap_text = snap.clone();
     // insta reports a mismatch by panicking: keep its message, silence the backtrace.
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
@@ -108,20 +162,28 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
             eprintln!("  {}", s.lines().next().unwrap_or(""));
         }
     }));
-    // a case changed by --set is not the case its snapshot holds
-    let compared = ctx.sets.is_empty();
-    let snapshot_ok = !compared
-        || std::panic::catch_unwind(move || {
-            let mut settings = insta::Settings::clone_current();
-            settings.set_snapshot_path(snap_dir);
-            settings.set_prepend_module_to_snapshot(false);
-            settings.set_omit_expression(true);
-            settings.bind(|| insta::assert_snapshot!(snap_name, snap_text));
-        })
-        .is_ok();
+    let ok = std::panic::catch_unwind(move || {
+        let mut settings = insta::Settings::clone_current();
+        settings.set_snapshot_path(snap_dir);
+        settings.set_prepend_module_to_snapshot(false);
+        settings.set_omit_expression(true);
+        settings.bind(|| insta::assert_snapshot!(snap_name, text));
+    })
+    .is_ok();
     std::panic::set_hook(hook);
+    ok
+}
 
-    let mut r = String::new();
+/// Whether the snapshot was compared (not with `--set`), and if so whether it matched.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Snapshot {
+    NotCompared,
+    Unchanged,
+    Changed,
+}
+
+/// The report's title and its lines on the case and the run.
+fn header(r: &mut String, name: &str, res: &str, ctx: &Ctx, out: &Outcome, wall: f64) {
     let _ = writeln!(r, "# Validation: {name} ({res} resolution)\n");
     let _ = writeln!(
         r,
@@ -132,7 +194,7 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
         } else {
             format!(" (the case file's spacing × {})", ctx.coarsen)
         },
-        if compared {
+        if ctx.sets.is_empty() {
             String::new()
         } else {
             format!(", with `--set {}`", ctx.sets.join(" --set "))
@@ -150,6 +212,10 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
             s.particles, s.fluid_particles, s.boundary_particles, s.steps, s.threads, s.particle_steps_per_s
         );
     }
+}
+
+/// The tables of metrics and checks (the snapshot's row last).
+fn tables(r: &mut String, name: &str, res: &str, out: &Outcome, snapshot: Snapshot) {
     let _ = writeln!(
         r,
         "## Metrics\n\n| metric | value | target / reference |\n|---|---|---|"
@@ -179,14 +245,16 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
     let _ = writeln!(
         r,
         "| snapshot `xtask/snapshots/{name}-{res}.snap` | {} |",
-        if !compared {
-            "not compared (the case was changed by --set)"
-        } else if snapshot_ok {
-            "pass"
-        } else {
-            "**FAIL** (changed)"
+        match snapshot {
+            Snapshot::NotCompared => "not compared (the case was changed by --set)",
+            Snapshot::Unchanged => "pass",
+            Snapshot::Changed => "**FAIL** (changed)",
         }
     );
+}
+
+/// The plots and the notes.
+fn plots_and_notes(r: &mut String, out: &Outcome) {
     if !out.plots.is_empty() {
         let _ = writeln!(r, "\n## Plots\n");
         for (cap, file) in &out.plots {
@@ -199,7 +267,10 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
             let _ = writeln!(r, "- {n}");
         }
     }
-    write_atomic_string(ctx.dir.join("report.md"), &r)?;
+}
+
+/// The metrics and checks on the console.
+fn print_summary(name: &str, res: &str, out: &Outcome, snapshot: Snapshot) {
     for m in &out.metrics {
         eprintln!(
             "  {:<28} {:>12} {:<6} target: {}",
@@ -212,8 +283,27 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
     for c in &out.checks {
         eprintln!("  [{}] {}", if c.passed { "pass" } else { "FAIL" }, c.what);
     }
-    if !snapshot_ok {
+    if snapshot == Snapshot::Changed {
         eprintln!("  [FAIL] snapshot {name}-{res} changed (see the .snap.new beside it)");
     }
-    Ok(snapshot_ok && out.checks.iter().all(|c| c.passed))
+}
+
+/// Writes the report, compares the snapshot, and returns whether every check passed.
+pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
+    let res = if ctx.full { "full" } else { "coarse" };
+    // a case changed by --set is not the case its snapshot holds
+    let snapshot = if !ctx.sets.is_empty() {
+        Snapshot::NotCompared
+    } else if snapshot_matches(ctx, format!("{name}-{res}"), snapshot_text(out)) {
+        Snapshot::Unchanged
+    } else {
+        Snapshot::Changed
+    };
+    let mut r = String::new();
+    header(&mut r, name, res, ctx, out, wall);
+    tables(&mut r, name, res, out, snapshot);
+    plots_and_notes(&mut r, out);
+    write_atomic_string(ctx.dir.join("report.md"), &r)?;
+    print_summary(name, res, out, snapshot);
+    Ok(snapshot != Snapshot::Changed && out.checks.iter().all(|c| c.passed))
 }
