@@ -4,16 +4,22 @@
 //! spurious speed over that window. The same at the water/oil densities 1000/800 (c0 from
 //! model.md's rule, so ρ0 c0² and the background pressure stay the same), reported.
 
-use super::{Check, Ctx, Metric, Outcome};
+use super::{with_sets, Bound, ByResolution, Ctx, Outcome, Plot};
 use anyhow::Result;
-use sph_case::{apply_overrides, Case};
-use sph_cli::plot::{line_plot, Series, Style};
+use sph_case::Case;
+use sph_cli::plot::{Series, Style};
 use sph_physics::{Kind, Particles};
-use sph_sim::{run, RunOptions, Sample};
+use sph_sim::Sample;
 
 const R: f64 = 0.25;
 const CX: f64 = 0.5;
 const CZ: f64 = 0.5;
+
+/// The pressure jump's error against σ/R (%).
+const JUMP: ByResolution = ByResolution {
+    full: Bound::within("pressure jump error", 0.0, 5.0, "%"),
+    coarse: Bound::within("pressure jump error", 0.0, 20.0, "%"),
+};
 
 /// (inner mean pressure − outer mean pressure, largest fluid speed).
 fn jump(ps: &Particles) -> (f64, f64) {
@@ -48,14 +54,12 @@ fn measure(
     ctx: &Ctx,
     sub: &str,
 ) -> Result<(Series2, sph_sim::output::summary::Summary)> {
-    let mut opts = RunOptions::new(ctx.dir.join(sub));
-    opts.threads = ctx.threads;
     let mut s = Series2 {
         t: Vec::new(),
         dp: Vec::new(),
         vmax: Vec::new(),
     };
-    let report = run(case, &opts, &mut |x: &Sample| {
+    let report = ctx.run_in(case, sub, &mut |x: &Sample| {
         let (dp, v) = jump(x.particles);
         s.t.push(x.t);
         s.dp.push(dp);
@@ -86,89 +90,86 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let (s, summary) = measure(case, ctx, "run")?;
     let (dp, vmax) = late(&s, case.time.end);
     let err = 100.0 * (dp / target - 1.0);
-    let mut out = Outcome {
-        summary: Some(summary),
-        ..Default::default()
-    };
-    let bound = if ctx.full { 5.0 } else { 20.0 };
-    out.metrics
-        .push(Metric::new("pressure_jump", dp, "Pa", 2, "σ/R = 4"));
-    out.metrics.push(Metric::new(
+    let mut out = Outcome::new(summary);
+    let bound = JUMP.at(ctx.full);
+    out.metric("pressure_jump", dp, "Pa", 2, &format!("σ/R = {target}"));
+    out.metric(
         "pressure_jump_error",
         err,
         "%",
         1,
-        "within ±5 % at --full (R/dx ≥ 20); CI coarse ±20 %",
-    ));
-    out.metrics.push(Metric::new(
+        &JUMP.targets("R/dx ≥ 20"),
+    );
+    out.metric(
         "max_spurious_speed",
         vmax,
         "m/s",
         4,
         "reported (last quarter)",
-    ));
-    out.checks.push(Check::new(
-        format!("pressure jump within {bound} % of σ/R: {dp:.3} ({err:+.1} %)"),
-        err.abs() <= bound,
-    ));
+    );
+    out.check(
+        format!(
+            "pressure jump {} of σ/R: {dp:.3} ({err:+.1} %)",
+            bound.limit()
+        ),
+        bound.check(err),
+    );
+    let s2 = water_oil(ctx, target, &mut out)?;
+    let plot = Plot {
+        file: "pressure_jump.png",
+        caption: "Pressure jump against σ/R",
+        title: "Laplace droplet: pressure jump",
+        x: "t (s)",
+        y: "Δp (Pa)",
+    };
+    let series = [
+        Series {
+            label: "SPH, ρ 1/1".into(),
+            points: s.t.iter().copied().zip(s.dp.iter().copied()).collect(),
+            style: Style::Line,
+        },
+        Series {
+            label: "SPH, ρ 1000/800".into(),
+            points: s2.t.iter().copied().zip(s2.dp.iter().copied()).collect(),
+            style: Style::Line,
+        },
+        Series {
+            label: "σ/R".into(),
+            points: vec![(0.0, target), (case.time.end, target)],
+            style: Style::Dashed,
+        },
+    ];
+    out.plot(ctx, plot, &series)?;
+    Ok(out)
+}
 
-    // The same at the water/oil densities 1000/800: c0 = 10 √(σ/(ρ_w R)), P_b unchanged.
+/// The same at the water/oil densities 1000/800: c0 = 10 √(σ/(ρ_w R)), P_b unchanged;
+/// reported.
+fn water_oil(ctx: &Ctx, target: f64, out: &mut Outcome) -> Result<Series2> {
+    let case = &ctx.case;
+    let sigma = case.fluid.surface_tension.unwrap_or(0.0);
     let c0 = 10.0 * (sigma / (1000.0 * R)).sqrt();
-    let wo = apply_overrides(
+    let wo = with_sets(
         case,
         &[
             "fluid.phases.0.rho0=1000".to_string(),
             "fluid.phases.1.rho0=800".to_string(),
             format!("fluid.sound_speed.c0={c0}"),
         ],
-    )
-    .map_err(|e| anyhow::anyhow!("{e}"))?;
+    )?;
     let (s2, _) = measure(&wo, ctx, "run-1000-800")?;
     let (dp2, vmax2) = late(&s2, case.time.end);
-    out.metrics.push(Metric::new(
+    out.metric(
         "water_oil_pressure_jump",
         dp2,
         "Pa",
         2,
-        "reported: ρ 1000/800, σ/R = 4",
-    ));
-    out.metrics.push(Metric::new(
-        "water_oil_max_spurious_speed",
-        vmax2,
-        "m/s",
-        4,
-        "reported",
-    ));
+        &format!("reported: ρ 1000/800, σ/R = {target}"),
+    );
+    out.metric("water_oil_max_spurious_speed", vmax2, "m/s", 4, "reported");
     out.notes.push(format!(
         "Water/oil variant: ρ0 = 1000 outside, 800 in the drop, c0 = 10√(σ/(ρ_w R)) = {c0:.4} m/s (so ρ0c0² and P_b are unchanged), μ = 0.05 in both: jump {dp2:.3} Pa ({:+.1} %), largest speed {vmax2:.2e} m/s.",
         100.0 * (dp2 / target - 1.0)
     ));
-    line_plot(
-        &ctx.dir.join("pressure_jump.png"),
-        "Laplace droplet: pressure jump",
-        "t (s)",
-        "Δp (Pa)",
-        &[
-            Series {
-                label: "SPH, ρ 1/1".into(),
-                points: s.t.iter().copied().zip(s.dp.iter().copied()).collect(),
-                style: Style::Line,
-            },
-            Series {
-                label: "SPH, ρ 1000/800".into(),
-                points: s2.t.iter().copied().zip(s2.dp.iter().copied()).collect(),
-                style: Style::Line,
-            },
-            Series {
-                label: "σ/R".into(),
-                points: vec![(0.0, target), (case.time.end, target)],
-                style: Style::Dashed,
-            },
-        ],
-    )?;
-    out.plots.push((
-        "Pressure jump against σ/R".into(),
-        "pressure_jump.png".into(),
-    ));
-    Ok(out)
+    Ok(s2)
 }

@@ -3,11 +3,23 @@
 //! the contour's area against the square's (0.16) over the whole run.
 
 use super::phases::run_with_phase_stats;
-use super::{Check, Ctx, Metric, Outcome};
+use super::{Bound, ByResolution, Ctx, Outcome, Plot};
 use anyhow::Result;
-use sph_cli::plot::{line_plot, Series, Style};
+use sph_cli::plot::{Series, Style};
 
 const AREA: f64 = 0.16;
+
+/// The circularity of the contour at the end.
+const CIRCULARITY: ByResolution = ByResolution {
+    full: Bound::at_least("circularity", 0.98, ""),
+    coarse: Bound::at_least("circularity", 0.95, ""),
+};
+
+/// The contour area's largest deviation from the square's (%).
+const AREA_DEVIATION: ByResolution = ByResolution {
+    full: Bound::within("contour area deviation", 0.0, 2.0, "%"),
+    coarse: Bound::within("contour area deviation", 0.0, 5.0, "%"),
+};
 
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
@@ -19,59 +31,65 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         .iter()
         .map(|s| 100.0 * (s.contour_area / AREA - 1.0))
         .fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
-    let mut out = Outcome {
-        summary: Some(report.summary),
-        ..Default::default()
-    };
-    let (cb, ab) = if ctx.full { (0.98, 2.0) } else { (0.95, 5.0) };
-    out.metrics.push(Metric::new(
+    let mut out = Outcome::new(report.summary);
+    let (cb, ab) = (CIRCULARITY.at(ctx.full), AREA_DEVIATION.at(ctx.full));
+    out.metric(
         "circularity_end",
         c_end,
         "",
         3,
-        "≥ 0.98 at --full (side/dx ≥ 40); CI coarse ≥ 0.95",
-    ));
-    out.metrics.push(Metric::new(
+        &CIRCULARITY.targets("side/dx ≥ 40"),
+    );
+    out.metric(
         "contour_area_max_deviation",
         dev,
         "%",
         1,
-        "within ±2 % of 0.16 throughout at --full; CI coarse ±5 %",
-    ));
-    out.checks.push(Check::new(
-        format!("circularity at t = {} s ≥ {cb}: {c_end:.4}", case.time.end),
-        c_end >= cb,
-    ));
-    out.checks.push(Check::new(
-        format!("contour area within {ab} % of the square's throughout: worst {dev:+.2} %"),
-        dev.abs() <= ab,
-    ));
-    line_plot(
-        &ctx.dir.join("circularity.png"),
-        "Square droplet: circularity and area of the 0.5 colour contour",
-        "t (s)",
-        "circularity, area / 0.16",
-        &[
-            Series {
-                label: "circularity".into(),
-                points: stats.iter().map(|s| (s.t, s.circularity)).collect(),
-                style: Style::Line,
-            },
-            Series {
-                label: "contour area / 0.16".into(),
-                points: stats.iter().map(|s| (s.t, s.contour_area / AREA)).collect(),
-                style: Style::Line,
-            },
-            Series {
-                label: "1".into(),
-                points: vec![(0.0, 1.0), (case.time.end, 1.0)],
-                style: Style::Dashed,
-            },
-        ],
-    )?;
-    out.plots.push((
-        "Circularity and contour area".into(),
-        "circularity.png".into(),
-    ));
+        &format!(
+            "{} of {AREA} throughout at --full; CI coarse {}",
+            AREA_DEVIATION.full.limit(),
+            AREA_DEVIATION.coarse.short()
+        ),
+    );
+    out.check(
+        format!(
+            "circularity at t = {} s {}: {c_end:.4}",
+            case.time.end,
+            cb.limit()
+        ),
+        cb.check(c_end),
+    );
+    out.check(
+        format!(
+            "contour area {} of the square's throughout: worst {dev:+.2} %",
+            ab.limit()
+        ),
+        ab.check(dev),
+    );
+    let plot = Plot {
+        file: "circularity.png",
+        caption: "Circularity and contour area",
+        title: "Square droplet: circularity and area of the 0.5 colour contour",
+        x: "t (s)",
+        y: "circularity, area / 0.16",
+    };
+    let series = [
+        Series {
+            label: "circularity".into(),
+            points: stats.iter().map(|s| (s.t, s.circularity)).collect(),
+            style: Style::Line,
+        },
+        Series {
+            label: "contour area / 0.16".into(),
+            points: stats.iter().map(|s| (s.t, s.contour_area / AREA)).collect(),
+            style: Style::Line,
+        },
+        Series {
+            label: "1".into(),
+            points: vec![(0.0, 1.0), (case.time.end, 1.0)],
+            style: Style::Dashed,
+        },
+    ];
+    out.plot(ctx, plot, &series)?;
     Ok(out)
 }
