@@ -17,7 +17,7 @@ mod towing;
 mod waves;
 
 pub use bound::{Bound, ByResolution};
-pub use report::{Check, Metric, Outcome, Plot};
+pub use report::{Outcome, Plot};
 
 use anyhow::{Context, Result};
 use sph_case::{apply_overrides, load_case, Case};

@@ -6,18 +6,25 @@
 //! 2.38 / 2.62 %. Bounds, at every resolution: every run finishes, no oil particle is ever
 //! inside a boom (tunnelling), and each boom passes less oil than no boom.
 
-use super::{Check, Ctx, Metric, Outcome};
+use super::{Bound, Ctx, Outcome};
 use anyhow::Result;
-use sph_cli::study::{run_study, write_outputs, StudyOptions, CASES, T_BEFORE_WAVES, T_PAPER};
+use sph_cli::study::{
+    run_study, write_outputs, StudyOptions, StudyRow, CASES, T_BEFORE_WAVES, T_PAPER,
+};
 
 /// Short metric prefixes of the four cases.
 const SHORT: [&str; 4] = ["no_boom", "boom_0", "boom_minus30", "boom_plus30"];
 
-pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+/// The most oil particles inside a boom at any sample (tunnelling).
+const INSIDE: Bound = Bound::equal("oil particles inside the boom", 0.0);
+
+/// One run of the study: its label and its figures, or why it failed.
+type Row = (String, Result<StudyRow>);
+
+/// Runs the four cases of the study into the case's folder.
+fn study(ctx: &Ctx) -> Result<Vec<Row>> {
     let dx = ctx.case.fluid.dx;
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = ctx.threads.unwrap_or(cores).max(1);
-    let runs = ctx.dir.clone();
+    let threads = ctx.threads_or_cores();
     let opts = StudyOptions {
         dx,
         end: None,
@@ -26,99 +33,111 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         jobs: threads.min(CASES.len()),
         threads,
         cases_dir: Some(ctx.root.join("cases")),
-        out: runs.clone(),
+        out: ctx.dir.clone(),
         vtu: true,
         render: false,
     };
     let rows = run_study(&opts);
     write_outputs(&ctx.dir, &rows, dx)?;
-    let mut out = Outcome::default();
-    let mut no_boom = None;
-    for (label, r) in &rows {
-        let r = match r {
-            Ok(r) => r,
-            Err(e) => {
-                out.checks
-                    .push(Check::new(format!("{label} runs to the end: {e:#}"), false));
-                continue;
-            }
-        };
-        let c = &CASES[r.case];
-        let short = SHORT[r.case];
-        let a = &r.at_paper;
-        out.metrics.push(Metric::new(
-            &format!("{short}_passed_percent"),
-            a.percent,
-            "%",
-            0,
-            &format!(
-                "the paper: {} % at t = {T_PAPER} s ({} of its 419 oil particles)",
-                c.paper_percent, c.paper_count
-            ),
-        ));
-        out.metrics.push(Metric::new(
-            &format!("{short}_passed_count"),
-            a.count,
-            "",
-            0,
-            &format!("of {} oil particles", r.oil_particles),
-        ));
-        out.metrics.push(Metric::new(
-            &format!("{short}_before_waves_percent"),
-            r.before_waves.percent,
-            "%",
-            0,
-            &format!("past at t = {T_BEFORE_WAVES} s, before the first waves reach the gate"),
-        ));
-        if r.case == 0 {
-            no_boom = Some(a.percent);
-        } else {
-            out.metrics.push(Metric::new(
-                &format!("{short}_under_percent"),
-                a.under,
-                "%",
-                0,
-                "went under the skirt",
-            ));
-            out.metrics.push(Metric::new(
-                &format!("{short}_over_percent"),
-                a.over,
-                "%",
-                0,
-                "went over the freeboard",
-            ));
-            out.checks.push(Check::new(
+    Ok(rows)
+}
+
+/// The metrics of one run, and for a boom its tunnelling check.
+fn case_figures(r: &StudyRow, out: &mut Outcome) {
+    let c = &CASES[r.case];
+    let short = SHORT[r.case];
+    let a = &r.at_paper;
+    out.metric(
+        &format!("{short}_passed_percent"),
+        a.percent,
+        "%",
+        0,
+        &format!(
+            "the paper: {} % at t = {T_PAPER} s ({} of its 419 oil particles)",
+            c.paper_percent, c.paper_count
+        ),
+    );
+    out.metric(
+        &format!("{short}_passed_count"),
+        a.count,
+        "",
+        0,
+        &format!("of {} oil particles", r.oil_particles),
+    );
+    out.metric(
+        &format!("{short}_before_waves_percent"),
+        r.before_waves.percent,
+        "%",
+        0,
+        &format!("past at t = {T_BEFORE_WAVES} s, before the first waves reach the gate"),
+    );
+    if r.case == 0 {
+        return;
+    }
+    out.metric(
+        &format!("{short}_under_percent"),
+        a.under,
+        "%",
+        0,
+        "went under the skirt",
+    );
+    out.metric(
+        &format!("{short}_over_percent"),
+        a.over,
+        "%",
+        0,
+        "went over the freeboard",
+    );
+    out.check(
+        format!(
+            "{}: no oil inside the boom at any sample (tunnelling): max {}",
+            c.label, r.max_inside
+        ),
+        INSIDE.check(r.max_inside),
+    );
+}
+
+/// Each boom passes less oil than no boom.
+fn booms_against_no_boom(rows: &[Row], out: &mut Outcome) {
+    let no_boom = rows
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .find(|r| r.case == 0)
+        .map(|r| r.at_paper.percent);
+    let Some(nb) = no_boom else {
+        out.check("the no-boom run gives a passing share", false);
+        return;
+    };
+    for r in rows.iter().filter_map(|(_, r)| r.as_ref().ok()) {
+        if r.case > 0 {
+            out.check(
                 format!(
-                    "{}: no oil inside the boom at any sample (tunnelling): max {}",
-                    c.label, r.max_inside
+                    "{} passes less oil than no boom: {:.1} % < {nb:.1} %",
+                    CASES[r.case].label, r.at_paper.percent
                 ),
-                r.max_inside == 0.0,
-            ));
+                r.at_paper.percent < nb,
+            );
         }
     }
-    if let Some(nb) = no_boom {
-        for (_, r) in rows.iter().filter_map(|(l, r)| Some((l, r.as_ref().ok()?))) {
-            if r.case > 0 {
-                out.checks.push(Check::new(
-                    format!(
-                        "{} passes less oil than no boom: {:.1} % < {nb:.1} %",
-                        CASES[r.case].label, r.at_paper.percent
-                    ),
-                    r.at_paper.percent < nb,
-                ));
-            }
+}
+
+pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+    let rows = study(ctx)?;
+    let mut out = Outcome::default();
+    for (label, r) in &rows {
+        match r {
+            Ok(r) => case_figures(r, &mut out),
+            Err(e) => out.check(format!("{label} runs to the end: {e:#}"), false),
         }
-    } else {
-        out.checks
-            .push(Check::new("the no-boom run gives a passing share", false));
     }
+    booms_against_no_boom(&rows, &mut out);
     out.plots.push((
         "Oil past x = 12.5 m against time, the paper's values at t = 10 s".into(),
         "passing.png".into(),
     ));
     out.notes.push(format!(
         "Runs in {}: per case oil.csv, oil.png, oil_profile.csv/png, particles.pvd. The table of all figures: study.md.",
-        runs.display()
+        ctx.dir.display()
     ));
     if let Some(Ok(r)) = rows.first().map(|(_, r)| r) {
         out.notes.push(format!(

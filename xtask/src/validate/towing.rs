@@ -6,11 +6,10 @@
 //! 0.35–0.5 m/s. Reported, not tuned; the bounds are that no oil is ever inside the boom and
 //! the boom moves at its speed.
 
-use super::{Check, Ctx, Metric, Outcome};
+use super::{with_sets, Bound, Ctx, Outcome, Plot};
 use anyhow::{anyhow, Result};
-use sph_case::{apply_overrides, BoomMotion};
-use sph_cli::plot::{line_plot, Series, Style};
-use sph_sim::{run, RunOptions};
+use sph_case::BoomMotion;
+use sph_cli::plot::{Series, Style};
 
 /// The speeds of the `--full` sweep (m/s).
 const SPEEDS: [f64; 6] = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
@@ -20,6 +19,12 @@ const COARSE_END: f64 = 4.0;
 
 /// Escaped share at or above which oil counts as escaping (%): about one particle in 200.
 const ESCAPE_THRESHOLD: f64 = 0.5;
+
+/// The most oil particles inside the boom at any sample.
+const INSIDE: Bound = Bound::equal("oil particles inside the boom", 0.0);
+
+/// How far the boom may be from x = −U t (m): rounding only.
+const BOOM_SLIP: f64 = 1e-9;
 
 struct Tow {
     speed: f64,
@@ -59,18 +64,15 @@ impl Tow {
 }
 
 fn tow(ctx: &Ctx, speed: f64, end: f64, threads: usize) -> Result<Tow> {
-    let case = apply_overrides(
+    let case = with_sets(
         &ctx.case,
         &[
             format!("geometry.booms.0.motion=Towed(speed: {})", -speed),
             format!("time.end={end}"),
         ],
-    )
-    .map_err(|e| anyhow!("{e}"))?;
+    )?;
     let dir = ctx.dir.join(format!("U{speed}"));
-    let mut opts = RunOptions::new(&dir);
-    opts.threads = Some(threads);
-    let r = run(&case, &opts, &mut |_| {})?;
+    let r = super::run_into(&case, &dir, Some(threads), &mut |_| {})?;
     let col = |t: &sph_sim::output::csv::CsvTable, c: &str| {
         t.column(c)
             .ok_or_else(|| anyhow!("{}: no column {c}", dir.display()))
@@ -83,7 +85,7 @@ fn tow(ctx: &Ctx, speed: f64, end: f64, threads: usize) -> Result<Tow> {
     let boom_ok = bt
         .iter()
         .zip(&bx)
-        .all(|(&t, &x)| (x + speed * t).abs() < 1e-9);
+        .all(|(&t, &x)| (x + speed * t).abs() < BOOM_SLIP);
     Ok(Tow {
         speed,
         t,
@@ -93,9 +95,10 @@ fn tow(ctx: &Ctx, speed: f64, end: f64, threads: usize) -> Result<Tow> {
     })
 }
 
-pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = ctx.threads.unwrap_or(cores).max(1);
+/// Runs the tows of this resolution, in parallel: the case's speed coarse, the sweep at
+/// `--full`; and their end time.
+fn run_tows(ctx: &Ctx) -> Result<(Vec<Tow>, f64)> {
+    let threads = ctx.threads_or_cores();
     let case_speed = match ctx.case.geometry.booms.first().map(|b| b.motion) {
         Some(BoomMotion::Towed { speed }) => -speed,
         _ => return Err(anyhow!("boom-towing: the case's first boom is not towed")),
@@ -112,83 +115,97 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             .into_iter()
             .map(|r| r.map_err(|e| anyhow!(e)).and_then(|r| r))
             .collect::<Result<_>>()?;
+    Ok((tows, end))
+}
+
+/// The metrics and the check of one tow.
+fn tow_figures(tw: &Tow, end: f64, out: &mut Outcome) {
+    let u = tw.speed;
+    out.metric(
+        &format!("escaped_percent_U{u}"),
+        tw.end_share(),
+        "%",
+        0,
+        &format!("share of the slick one draught behind the boom at t = {end} s"),
+    );
+    out.metric(
+        &format!("first_escape_t_U{u}"),
+        tw.first_escape().unwrap_or(f64::NAN),
+        "s",
+        1,
+        &format!("first time ≥ {ESCAPE_THRESHOLD} % has escaped (NaN: never)"),
+    );
+    out.metric(
+        &format!("loss_rate_U{u}"),
+        tw.loss_rate(),
+        "%/s",
+        1,
+        "escaped share at the end over the time since the first escape",
+    );
+    out.check(
+        format!(
+            "U = {u} m/s: no oil inside the boom (max {}); the boom moves at −{u} m/s",
+            tw.max_inside
+        ),
+        INSIDE.check(tw.max_inside) && tw.boom_ok,
+    );
+}
+
+/// The `--full` sweep: the speed at which oil first escapes, and the plot against speed.
+fn sweep(ctx: &Ctx, tows: &[Tow], end: f64, out: &mut Outcome) -> Result<()> {
+    let onset = tows
+        .iter()
+        .find(|t| t.first_escape().is_some())
+        .map_or(f64::NAN, |t| t.speed);
+    out.metric(
+        "first_escaping_speed",
+        onset,
+        "m/s",
+        1,
+        "the literature: about 0.35–0.5 m/s (Violeau et al. 2007: about 0.5 m/s with SPH)",
+    );
+    let title = format!("Oil escaped at t = {end} s against towing speed");
+    let plot = Plot {
+        file: "escape_vs_speed.png",
+        caption: "Escaped share at the end against the towing speed",
+        title: &title,
+        x: "U (m/s)",
+        y: "escaped (% of the slick)",
+    };
+    let series = [Series::new(
+        "SPH",
+        tows.iter().map(|t| (t.speed, t.end_share())).collect(),
+        Style::Line,
+    )];
+    out.plot(ctx, plot, &series)
+}
+
+pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+    let (tows, end) = run_tows(ctx)?;
     let mut out = Outcome::default();
     for tw in &tows {
-        let u = tw.speed;
-        out.metrics.push(Metric::new(
-            &format!("escaped_percent_U{u}"),
-            tw.end_share(),
-            "%",
-            0,
-            &format!("share of the slick one draught behind the boom at t = {end} s"),
-        ));
-        out.metrics.push(Metric::new(
-            &format!("first_escape_t_U{u}"),
-            tw.first_escape().unwrap_or(f64::NAN),
-            "s",
-            1,
-            &format!("first time ≥ {ESCAPE_THRESHOLD} % has escaped (NaN: never)"),
-        ));
-        out.metrics.push(Metric::new(
-            &format!("loss_rate_U{u}"),
-            tw.loss_rate(),
-            "%/s",
-            1,
-            "escaped share at the end over the time since the first escape",
-        ));
-        out.checks.push(Check::new(
-            format!(
-                "U = {u} m/s: no oil inside the boom (max {}); the boom moves at −{u} m/s",
-                tw.max_inside
-            ),
-            tw.max_inside == 0.0 && tw.boom_ok,
-        ));
+        tow_figures(tw, end, &mut out);
     }
     if ctx.full {
-        let onset = tows
-            .iter()
-            .find(|t| t.first_escape().is_some())
-            .map_or(f64::NAN, |t| t.speed);
-        out.metrics.push(Metric::new(
-            "first_escaping_speed",
-            onset,
-            "m/s",
-            1,
-            "the literature: about 0.35–0.5 m/s (Violeau et al. 2007: about 0.5 m/s with SPH)",
-        ));
-        line_plot(
-            &ctx.dir.join("escape_vs_speed.png"),
-            &format!("Oil escaped at t = {end} s against towing speed"),
-            "U (m/s)",
-            "escaped (% of the slick)",
-            &[Series::new(
-                "SPH",
-                tows.iter().map(|t| (t.speed, t.end_share())).collect(),
-                Style::Line,
-            )],
-        )?;
-        out.plots.push((
-            "Escaped share at the end against the towing speed".into(),
-            "escape_vs_speed.png".into(),
-        ));
+        sweep(ctx, &tows, end, &mut out)?;
     }
-    line_plot(
-        &ctx.dir.join("escaped.png"),
-        "Oil escaped behind a towed boom",
-        "t (s)",
-        "escaped (% of the slick)",
-        &tows
-            .iter()
-            .map(|t| {
-                Series::new(
-                    format!("U = {} m/s", t.speed),
-                    t.t.iter().copied().zip(t.escaped.iter().copied()).collect(),
-                    Style::Line,
-                )
-            })
-            .collect::<Vec<_>>(),
-    )?;
-    out.plots
-        .push(("Escaped share against time".into(), "escaped.png".into()));
+    let plot = Plot {
+        file: "escaped.png",
+        caption: "Escaped share against time",
+        title: "Oil escaped behind a towed boom",
+        x: "t (s)",
+        y: "escaped (% of the slick)",
+    };
+    let series: Vec<Series> = tows
+        .iter()
+        .map(|t| {
+            Series::new(
+                format!("U = {} m/s", t.speed),
+                t.t.iter().copied().zip(t.escaped.iter().copied()).collect(),
+                Style::Line,
+            )
+        })
+        .collect();
+    out.plot(ctx, plot, &series)?;
     Ok(out)
 }
