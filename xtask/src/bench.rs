@@ -2,39 +2,59 @@
 //! thread counts (docs/performance.md). Particle-steps/s counts every particle the force loop
 //! evaluates, fluid and boundary alike; fluid-particle-steps/s counts the fluid only.
 
+use crate::validate::with_sets;
 use anyhow::Result;
-use sph_case::{apply_overrides, load_case};
+use sph_case::{load_case, Case};
 use sph_sim::output::atomic::write_atomic_string;
+use sph_sim::output::summary::Summary;
 use sph_sim::{run as run_case, RunOptions};
 use std::fmt::Write;
+use std::path::Path;
 
-pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
-    let root = crate::validate::root();
-    let path = root.join("cases").join("bench-dambreak.ron");
-    let base = load_case(&path, &[]).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut table = String::new();
+/// Runs `case` on `threads` into `target/bench/<name>` without particle files; its summary.
+fn bench_run(root: &Path, name: &str, case: &Case, threads: usize) -> Result<Summary> {
+    let out = root.join("target").join("bench").join(name);
+    let mut opts = RunOptions::new(&out);
+    opts.threads = Some(threads);
+    opts.write_vtu = false;
+    Ok(run_case(case, &opts, &mut |_| {})?.summary)
+}
+
+/// Loads `cases/<name>.ron` with the overrides `sets`.
+fn load(root: &Path, name: &str, sets: &[String]) -> Result<Case> {
+    let base = load_case(&root.join("cases").join(format!("{name}.ron")), &[])
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    with_sets(&base, sets)
+}
+
+/// Prints a row and adds it to the table.
+fn row(table: &mut String, line: &str) {
+    println!("{line}");
+    let _ = writeln!(table, "{line}");
+}
+
+/// The single-phase dam break at each spacing and thread count.
+fn single_phase(
+    root: &Path,
+    dxs: &[f64],
+    threads: &[usize],
+    end: Option<f64>,
+    table: &mut String,
+    json: &mut Vec<serde_json::Value>,
+) -> Result<()> {
     let _ = writeln!(
         table,
         "| dx (m) | threads | fluid | boundary | steps | force evals | wall (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) |"
     );
     let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|");
-    let mut json = Vec::new();
     for &dx in dxs {
         let mut sets = vec![format!("fluid.dx={dx}")];
         if let Some(e) = end {
             sets.push(format!("time.end={e}"));
         }
-        let case = apply_overrides(&base, &sets).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let case = load(root, "bench-dambreak", &sets)?;
         for &th in threads {
-            let out = root
-                .join("target")
-                .join("bench")
-                .join(format!("dx{dx}-t{th}"));
-            let mut opts = RunOptions::new(&out);
-            opts.threads = Some(th);
-            opts.write_vtu = false;
-            let r = run_case(&case, &opts, &mut |_| {})?;
-            let s = &r.summary;
+            let s = bench_run(root, &format!("dx{dx}-t{th}"), &case, th)?;
             let line = format!(
                 "| {dx} | {th} | {} | {} | {} | {} | {:.2} | {:.3e} | {:.3e} | {:.0} | {:.0} |",
                 s.fluid_particles,
@@ -47,15 +67,22 @@ pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
                 s.bytes_per_particle,
                 s.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0
             );
-            println!("{line}");
-            let _ = writeln!(table, "{line}");
-            json.push(serde_json::to_value(s)?);
+            row(table, &line);
+            json.push(serde_json::to_value(&s)?);
         }
     }
-    // Two-phase: the Hysing bubble (both phases, laminar viscosity, interface term, surface
-    // tension) at dx = 0.01 m, against the single-phase rows at the same thread count.
-    let hy = load_case(&root.join("cases").join("hysing-bubble.ron"), &[])
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(())
+}
+
+/// Two-phase: the Hysing bubble (both phases, laminar viscosity, interface term, surface
+/// tension) at dx = 0.01 m, against the single-phase rows at the same thread count.
+fn two_phase(
+    root: &Path,
+    threads: &[usize],
+    end: Option<f64>,
+    table: &mut String,
+    json: &mut Vec<serde_json::Value>,
+) -> Result<()> {
     let mut sets = vec![
         "fluid.dx=0.01".to_string(),
         "time.end=0.01".to_string(),
@@ -65,21 +92,13 @@ pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
     if let Some(e) = end {
         sets[1] = format!("time.end={e}");
     }
-    let hy = apply_overrides(&hy, &sets).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let hy = load(root, "hysing-bubble", &sets)?;
     let _ = writeln!(
         table,
         "\n| two-phase case | threads | particles | steps | wall (s) | particle-steps/s | cost per particle-step vs single-phase dx = 0.01 |\n|---|---|---|---|---|---|---|"
     );
     for &th in threads {
-        let out = root
-            .join("target")
-            .join("bench")
-            .join(format!("hysing-t{th}"));
-        let mut opts = RunOptions::new(&out);
-        opts.threads = Some(th);
-        opts.write_vtu = false;
-        let r = run_case(&hy, &opts, &mut |_| {})?;
-        let s = &r.summary;
+        let s = bench_run(root, &format!("hysing-t{th}"), &hy, th)?;
         let single = json.iter().find(|v| {
             v["threads"].as_u64() == Some(th as u64) && v["fluid_particles"].as_u64() == Some(20000)
         });
@@ -91,10 +110,19 @@ pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
             "| hysing-bubble, dx = 0.01 | {th} | {} | {} | {:.2} | {:.3e} | {ratio} |",
             s.particles, s.steps, s.wall_time_s, s.particle_steps_per_s
         );
-        println!("{line}");
-        let _ = writeln!(table, "{line}");
-        json.push(serde_json::to_value(s)?);
+        row(table, &line);
+        json.push(serde_json::to_value(&s)?);
     }
+    Ok(())
+}
+
+/// Runs the benchmark and writes target/bench/results.md and results.json.
+pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
+    let root = crate::validate::root();
+    let mut table = String::new();
+    let mut json = Vec::new();
+    single_phase(&root, dxs, threads, end, &mut table, &mut json)?;
+    two_phase(&root, threads, end, &mut table, &mut json)?;
     let dir = root.join("target").join("bench");
     write_atomic_string(dir.join("results.md"), &table)?;
     write_atomic_string(
