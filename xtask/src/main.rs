@@ -16,7 +16,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run validation cases, write target/validation/<case>/report.md with plots, check the
+    /// Run validation cases, write `target/validation/<case>/report.md` with plots, check the
     /// metrics against snapshots and physical bounds.
     Validate {
         /// Cases to run (default: all).

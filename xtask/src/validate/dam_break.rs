@@ -107,6 +107,7 @@ fn surge(ctx: &Ctx) -> Result<(sph_sim::RunReport, Vec<(f64, f64)>)> {
     Ok((report, sim))
 }
 
+/// Runs `dam-break` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let (report, sim) = surge(ctx)?;
     let rows = ctx.read_reference("martin_moyce1952_surge_a2.25in.csv")?;

@@ -106,6 +106,7 @@ fn errors(case: &sph_case::Case, m: &Measured) -> ([f64; 3], f64) {
     (e, 100.0 * v_end / (g * DEPTH).sqrt())
 }
 
+/// Runs `hydrostatic` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
     let m = measure(case, &ctx.dir.join("run"), ctx.threads)?;

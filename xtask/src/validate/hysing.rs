@@ -162,6 +162,7 @@ fn plot(
     out.plot(ctx, plot, &series)
 }
 
+/// Runs `hysing-bubble` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
     let (report, stats) = run_with_phase_stats(case, &ctx.dir.join("run"), ctx.threads, 1)?;

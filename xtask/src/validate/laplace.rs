@@ -83,6 +83,7 @@ fn late(s: &Series2, end: f64) -> (f64, f64) {
     (sum / n.max(1) as f64, vmax)
 }
 
+/// Runs `laplace-droplet` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
     let sigma = case.fluid.surface_tension.unwrap_or(0.0);

@@ -152,7 +152,7 @@ pub struct Ctx {
     pub full: bool,
     /// Threads.
     pub threads: Option<usize>,
-    /// target/validation/<case>/
+    /// `target/validation/<case>/`
     pub dir: PathBuf,
     /// The coarsening factor of this case (1 with `--full`).
     pub coarsen: f64,

@@ -121,6 +121,7 @@ fn booms_against_no_boom(rows: &[Row], out: &mut Outcome) {
     }
 }
 
+/// Runs `oil-beach` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let rows = study(ctx)?;
     let mut out = Outcome::default();

@@ -45,6 +45,7 @@ fn fit(stats: &[sph_sim::phase_diagnostics::PhaseStats], u: f64, ts: f64) -> (f6
     (n, u_fit, zs, mae)
 }
 
+/// Runs `oil-plume-0.8` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
     let g = -case.gravity.1;

@@ -21,6 +21,7 @@ const AREA_DEVIATION: ByResolution = ByResolution {
     coarse: Bound::within("contour area deviation", 0.0, 5.0, "%"),
 };
 
+/// Runs `square-droplet` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let case = &ctx.case;
     let (report, stats) = run_with_phase_stats(case, &ctx.dir.join("run"), ctx.threads, 1)?;

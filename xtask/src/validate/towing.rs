@@ -180,6 +180,7 @@ fn sweep(ctx: &Ctx, tows: &[Tow], end: f64, out: &mut Outcome) -> Result<()> {
     out.plot(ctx, plot, &series)
 }
 
+/// Runs `boom-towing` (the case of `ctx`) and returns its outcome.
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let (tows, end) = run_tows(ctx)?;
     let mut out = Outcome::default();
