@@ -184,30 +184,12 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let mut out = Outcome::new(report.summary);
     metrics(&f, &mut out);
     checks(ctx.full, &f, &mut out);
-    let (st, rt) = (&sim.t[..], &reference.t[..]);
-    plot(
-        ctx,
-        &mut out,
-        "centre of mass",
-        "y_c",
-        (st, &sim.yc),
-        (rt, &reference.yc),
-    )?;
-    plot(
-        ctx,
-        &mut out,
-        "rise velocity",
-        "v_c",
-        (st, &sim.vc),
-        (rt, &reference.vc),
-    )?;
-    plot(
-        ctx,
-        &mut out,
-        "circularity",
-        "circularity",
-        (st, &sim.circ),
-        (rt, &reference.circ),
-    )?;
+    for (what, y, s, r) in [
+        ("centre of mass", "y_c", &sim.yc, &reference.yc),
+        ("rise velocity", "v_c", &sim.vc, &reference.vc),
+        ("circularity", "circularity", &sim.circ, &reference.circ),
+    ] {
+        plot(ctx, &mut out, what, y, (&sim.t, s), (&reference.t, r))?;
+    }
     Ok(out)
 }
