@@ -3,7 +3,7 @@
 use anyhow::{anyhow, Result};
 use sph_case::Case;
 use sph_sim::phase_diagnostics::PhaseStats;
-use sph_sim::{run, RunOptions, RunReport};
+use sph_sim::RunReport;
 use std::path::Path;
 
 /// Runs `case` into `dir` and returns the statistics of phase `phase` at every sample, as the
@@ -20,9 +20,7 @@ pub fn run_with_phase_stats(
     if !case.output.phases.contains(&name) {
         case.output.phases.push(name.clone());
     }
-    let mut opts = RunOptions::new(dir);
-    opts.threads = threads;
-    let report = run(&case, &opts, &mut |_| {})?;
+    let report = super::run_into(&case, dir, threads, &mut |_| {})?;
     let table = report
         .phases
         .iter()
