@@ -3,8 +3,9 @@
 
 use std::collections::HashMap;
 
-use super::{num, Bbox, Checker};
-use crate::schema::{Case, Motion};
+use super::bbox::Bbox;
+use super::checker::{num, Checker};
+use crate::schema::{BoomMotion, BoomSpec, BoundaryModel, Case, Gate, Motion, Output, Paddle};
 
 /// The booms and the oil gates.
 pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>, tol: f64) {
@@ -13,10 +14,8 @@ pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
         .geometry
         .layers
         .unwrap_or(match case.geometry.boundary {
-            crate::schema::BoundaryModel::Dynamic => {
-                (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32
-            }
-            crate::schema::BoundaryModel::Repulsive => 1,
+            BoundaryModel::Dynamic => (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32,
+            BoundaryModel::Repulsive => 1,
         });
     let mut names: HashMap<&str, String> = HashMap::new();
     for (i, b) in case.geometry.booms.iter().enumerate() {
@@ -31,84 +30,110 @@ pub(super) fn check_booms(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
             );
         }
         names.insert(&b.name, base.clone());
-        c.in_x_range(&format!("{base}.x"), b.x, "a boom", walls_box, tol);
-        if let Some(w) = b.waterline {
-            c.finite(&format!("{base}.waterline"), w, "a waterline z (m)");
-        }
-        c.positive(
-            &format!("{base}.freeboard"),
-            b.freeboard,
-            "a freeboard > 0 (m)",
-        );
-        c.positive(&format!("{base}.draught"), b.draught, "a draught > 0 (m)");
-        if c.positive(
-            &format!("{base}.thickness"),
-            b.thickness,
-            "a thickness > 0 (m)",
-        ) {
-            let need = layers as f64 * f.dx;
-            if b.thickness < need * (1.0 - 1e-9) {
-                c.err(
-                    format!("{base}.thickness"),
-                    format!(
-                        "expected a boom at least as thick as the {layers} wall layers the kernel needs ({} m at dx = {} m), so that oil cannot tunnel through it; found {} m",
-                        num(need), num(f.dx), num(b.thickness)
-                    ),
-                );
-            }
-        }
-        if !(b.angle.is_finite() && b.angle.abs() < 90.0) {
+        check_boom(c, &base, b, (layers, f.dx), walls_box, tol);
+    }
+    for (i, g) in case.output.gates.iter().enumerate() {
+        check_gate(c, i, g, case, &mut names, walls_box, tol);
+    }
+}
+
+/// The boom `b` at `base` (but its name), with `layers` wall layers at spacing `dx`.
+fn check_boom(
+    c: &mut Checker,
+    base: &str,
+    b: &BoomSpec,
+    (layers, dx): (u32, f64),
+    walls_box: Option<Bbox>,
+    tol: f64,
+) {
+    c.in_x_range(&format!("{base}.x"), b.x, "a boom", walls_box, tol);
+    if let Some(w) = b.waterline {
+        c.finite(&format!("{base}.waterline"), w, "a waterline z (m)");
+    }
+    c.positive(
+        &format!("{base}.freeboard"),
+        b.freeboard,
+        "a freeboard > 0 (m)",
+    );
+    c.positive(&format!("{base}.draught"), b.draught, "a draught > 0 (m)");
+    if c.positive(
+        &format!("{base}.thickness"),
+        b.thickness,
+        "a thickness > 0 (m)",
+    ) {
+        let need = layers as f64 * dx;
+        if b.thickness < need * (1.0 - 1e-9) {
             c.err(
-                format!("{base}.angle"),
+                format!("{base}.thickness"),
                 format!(
-                    "expected a skirt angle in (−90, 90) degrees, found {}",
-                    num(b.angle)
+                    "expected a boom at least as thick as the {layers} wall layers the kernel needs ({} m at dx = {} m), so that oil cannot tunnel through it; found {} m",
+                    num(need), num(dx), num(b.thickness)
                 ),
             );
         }
-        if let crate::schema::BoomMotion::Towed { speed } = b.motion {
-            c.finite(
-                &format!("{base}.motion.speed"),
-                speed,
-                "a towing speed (m/s)",
-            );
-        }
     }
-    for (i, g) in case.output.gates.iter().enumerate() {
-        let base = format!("output.gates.{i}");
-        if g.name.is_empty() {
+    if !(b.angle.is_finite() && b.angle.abs() < 90.0) {
+        c.err(
+            format!("{base}.angle"),
+            format!(
+                "expected a skirt angle in (−90, 90) degrees, found {}",
+                num(b.angle)
+            ),
+        );
+    }
+    if let BoomMotion::Towed { speed } = b.motion {
+        c.finite(
+            &format!("{base}.motion.speed"),
+            speed,
+            "a towing speed (m/s)",
+        );
+    }
+}
+
+/// The gate `output.gates.{i}`; `names` holds the names of the booms and of the gates
+/// before it (the gate's name is added).
+fn check_gate<'a>(
+    c: &mut Checker,
+    i: usize,
+    g: &'a Gate,
+    case: &Case,
+    names: &mut HashMap<&'a str, String>,
+    walls_box: Option<Bbox>,
+    tol: f64,
+) {
+    let base = format!("output.gates.{i}");
+    if g.name.is_empty() {
+        c.err(
+            format!("{base}.name"),
+            "expected a non-empty gate name, found \"\"",
+        );
+    } else if let Some(other) = names.get(g.name.as_str()) {
+        c.err(format!("{base}.name"), format!("expected a unique gate name (booms are gates too), found {:?}, the name of {other} too", g.name));
+    } else {
+        names.insert(&g.name, base.clone());
+    }
+    c.in_x_range(&format!("{base}.x"), g.x, "a gate", walls_box, tol);
+    if let Some(f) = &g.follow {
+        if !case.geometry.booms.iter().any(|b| &b.name == f) {
             c.err(
-                format!("{base}.name"),
-                "expected a non-empty gate name, found \"\"",
+                format!("{base}.follow"),
+                format!(
+                    "expected the name of a boom of geometry.booms, found {f:?}{}",
+                    if case.geometry.booms.is_empty() {
+                        " (the case has no boom)".to_string()
+                    } else {
+                        format!(
+                            " (booms: {})",
+                            case.geometry
+                                .booms
+                                .iter()
+                                .map(|b| format!("{:?}", b.name))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    }
+                ),
             );
-        } else if let Some(other) = names.get(g.name.as_str()) {
-            c.err(format!("{base}.name"), format!("expected a unique gate name (booms are gates too), found {:?}, the name of {other} too", g.name));
-        } else {
-            names.insert(&g.name, base.clone());
-        }
-        c.in_x_range(&format!("{base}.x"), g.x, "a gate", walls_box, tol);
-        if let Some(f) = &g.follow {
-            if !case.geometry.booms.iter().any(|b| &b.name == f) {
-                c.err(
-                    format!("{base}.follow"),
-                    format!(
-                        "expected the name of a boom of geometry.booms, found {f:?}{}",
-                        if case.geometry.booms.is_empty() {
-                            " (the case has no boom)".to_string()
-                        } else {
-                            format!(
-                                " (booms: {})",
-                                case.geometry
-                                    .booms
-                                    .iter()
-                                    .map(|b| format!("{:?}", b.name))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            )
-                        }
-                    ),
-                );
-            }
         }
     }
 }
@@ -128,111 +153,7 @@ pub(super) fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
             );
         }
         names.insert(&p.name, i);
-        c.in_x_range(&format!("{base}.x"), p.x, "a paddle", walls_box, tol);
-        let (z0, z1) = case.paddle_extent(p);
-        if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
-            c.err(
-                format!("{base}.z1"),
-                format!(
-                    "expected a paddle top above its bottom, found z0 = {}, z1 = {}",
-                    num(z0),
-                    num(z1)
-                ),
-            );
-        }
-        let depth = case.paddle_depth(p);
-        let depth_ok = c.positive(
-            &format!("{base}.depth"),
-            depth,
-            "a still-water depth > 0 at the paddle (m)",
-        );
-        let m = format!("{base}.motion");
-        let ok = match &p.motion {
-            Motion::Regular {
-                height,
-                stroke,
-                period,
-                ramp_periods,
-            } => {
-                let mut ok = c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
-                ok &= c.non_negative(
-                    &format!("{m}.ramp_periods"),
-                    *ramp_periods,
-                    "a ramp ≥ 0 (periods)",
-                );
-                match (height, stroke) {
-                    (Some(h), None) => {
-                        ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)")
-                    }
-                    (None, Some(st)) => {
-                        ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)")
-                    }
-                    _ => {
-                        c.err(
-                            m.clone(),
-                            "expected exactly one of `height` (m) and `stroke` (m)",
-                        );
-                        ok = false;
-                    }
-                }
-                ok
-            }
-            Motion::Cnoidal {
-                height,
-                period,
-                ramp_periods,
-            } => {
-                let mut ok = c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)");
-                ok &= c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
-                ok & c.non_negative(
-                    &format!("{m}.ramp_periods"),
-                    *ramp_periods,
-                    "a ramp ≥ 0 (periods)",
-                )
-            }
-            Motion::Solitary { height } => {
-                c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)")
-            }
-            Motion::Jonswap {
-                hs,
-                tp,
-                gamma,
-                components,
-                ramp_periods,
-                ..
-            } => {
-                let mut ok = c.positive(&format!("{m}.hs"), *hs, "a significant height > 0 (m)");
-                ok &= c.positive(&format!("{m}.tp"), *tp, "a peak period > 0 (s)");
-                ok &= c.non_negative(
-                    &format!("{m}.ramp_periods"),
-                    *ramp_periods,
-                    "a ramp ≥ 0 (periods)",
-                );
-                if !(gamma.is_finite() && *gamma >= 1.0) {
-                    c.err(
-                        format!("{m}.gamma"),
-                        format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)),
-                    );
-                    ok = false;
-                }
-                if *components == 0 {
-                    c.err(
-                        format!("{m}.components"),
-                        "expected at least one component, found 0",
-                    );
-                    ok = false;
-                }
-                ok
-            }
-            // the file is read (and its errors reported) when the case is loaded
-            Motion::File { .. } => false,
-        };
-        if ok && depth_ok {
-            let g = case.gravity_magnitude();
-            if let Err(e) = crate::waves::paddle_law(p, depth, g) {
-                c.err(m, format!("expected a wave the paddle can make: {e}"));
-            }
-        }
+        check_paddle(c, &base, p, case, walls_box, tol);
     }
     for (i, d) in case.geometry.damping.iter().enumerate() {
         let base = format!("geometry.damping.{i}");
@@ -245,8 +166,133 @@ pub(super) fn check_waves(c: &mut Checker, case: &Case, walls_box: Option<Bbox>,
         }
         c.non_negative(&format!("{base}.rate"), d.rate, "a rate ≥ 0 (1/s)");
     }
+    check_gauges(c, &case.output, walls_box, tol);
+}
+
+/// The paddle `p` at `base` (but its name): its position, extent, depth and motion, and
+/// whether it can make its wave.
+fn check_paddle(
+    c: &mut Checker,
+    base: &str,
+    p: &Paddle,
+    case: &Case,
+    walls_box: Option<Bbox>,
+    tol: f64,
+) {
+    c.in_x_range(&format!("{base}.x"), p.x, "a paddle", walls_box, tol);
+    let (z0, z1) = case.paddle_extent(p);
+    if !(z0.is_finite() && z1.is_finite() && z1 > z0) {
+        c.err(
+            format!("{base}.z1"),
+            format!(
+                "expected a paddle top above its bottom, found z0 = {}, z1 = {}",
+                num(z0),
+                num(z1)
+            ),
+        );
+    }
+    let depth = case.paddle_depth(p);
+    let depth_ok = c.positive(
+        &format!("{base}.depth"),
+        depth,
+        "a still-water depth > 0 at the paddle (m)",
+    );
+    let m = format!("{base}.motion");
+    let ok = check_motion(c, &m, &p.motion);
+    if ok && depth_ok {
+        let g = case.gravity_magnitude();
+        if let Err(e) = crate::waves::paddle_law(p, depth, g) {
+            c.err(m, format!("expected a wave the paddle can make: {e}"));
+        }
+    }
+}
+
+/// The parameters of the paddle motion at `m`; returns whether they are valid (`false` for
+/// a motion file, whose errors are reported when the case is loaded).
+fn check_motion(c: &mut Checker, m: &str, motion: &Motion) -> bool {
+    match motion {
+        Motion::Regular {
+            height,
+            stroke,
+            period,
+            ramp_periods,
+        } => {
+            let mut ok = c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
+            ok &= c.non_negative(
+                &format!("{m}.ramp_periods"),
+                *ramp_periods,
+                "a ramp ≥ 0 (periods)",
+            );
+            match (height, stroke) {
+                (Some(h), None) => {
+                    ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)")
+                }
+                (None, Some(st)) => {
+                    ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)")
+                }
+                _ => {
+                    c.err(m, "expected exactly one of `height` (m) and `stroke` (m)");
+                    ok = false;
+                }
+            }
+            ok
+        }
+        Motion::Cnoidal {
+            height,
+            period,
+            ramp_periods,
+        } => {
+            let mut ok = c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)");
+            ok &= c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
+            ok & c.non_negative(
+                &format!("{m}.ramp_periods"),
+                *ramp_periods,
+                "a ramp ≥ 0 (periods)",
+            )
+        }
+        Motion::Solitary { height } => {
+            c.positive(&format!("{m}.height"), *height, "a wave height > 0 (m)")
+        }
+        Motion::Jonswap {
+            hs,
+            tp,
+            gamma,
+            components,
+            ramp_periods,
+            ..
+        } => {
+            let mut ok = c.positive(&format!("{m}.hs"), *hs, "a significant height > 0 (m)");
+            ok &= c.positive(&format!("{m}.tp"), *tp, "a peak period > 0 (s)");
+            ok &= c.non_negative(
+                &format!("{m}.ramp_periods"),
+                *ramp_periods,
+                "a ramp ≥ 0 (periods)",
+            );
+            if !(gamma.is_finite() && *gamma >= 1.0) {
+                c.err(
+                    format!("{m}.gamma"),
+                    format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)),
+                );
+                ok = false;
+            }
+            if *components == 0 {
+                c.err(
+                    format!("{m}.components"),
+                    "expected at least one component, found 0",
+                );
+                ok = false;
+            }
+            ok
+        }
+        // the file is read (and its errors reported) when the case is loaded
+        Motion::File { .. } => false,
+    }
+}
+
+/// The gauges and run-up ranges: unique non-empty names (shared), inside the walls' x
+/// range, run-up ranges with x1 > x0.
+fn check_gauges(c: &mut Checker, o: &Output, walls_box: Option<Bbox>, tol: f64) {
     let mut gnames: HashMap<&str, String> = HashMap::new();
-    let o = &case.output;
     let named = o
         .gauges
         .iter()
