@@ -216,27 +216,7 @@ fn check_motion(c: &mut Checker, m: &str, motion: &Motion) -> bool {
             stroke,
             period,
             ramp_periods,
-        } => {
-            let mut ok = c.positive(&format!("{m}.period"), *period, "a period > 0 (s)");
-            ok &= c.non_negative(
-                &format!("{m}.ramp_periods"),
-                *ramp_periods,
-                "a ramp ≥ 0 (periods)",
-            );
-            match (height, stroke) {
-                (Some(h), None) => {
-                    ok &= c.positive(&format!("{m}.height"), *h, "a wave height > 0 (m)")
-                }
-                (None, Some(st)) => {
-                    ok &= c.positive(&format!("{m}.stroke"), *st, "a stroke > 0 (m)")
-                }
-                _ => {
-                    c.err(m, "expected exactly one of `height` (m) and `stroke` (m)");
-                    ok = false;
-                }
-            }
-            ok
-        }
+        } => check_regular(c, m, (*height, *stroke), *period, *ramp_periods),
         Motion::Cnoidal {
             height,
             period,
@@ -260,33 +240,68 @@ fn check_motion(c: &mut Checker, m: &str, motion: &Motion) -> bool {
             components,
             ramp_periods,
             ..
-        } => {
-            let mut ok = c.positive(&format!("{m}.hs"), *hs, "a significant height > 0 (m)");
-            ok &= c.positive(&format!("{m}.tp"), *tp, "a peak period > 0 (s)");
-            ok &= c.non_negative(
-                &format!("{m}.ramp_periods"),
-                *ramp_periods,
-                "a ramp ≥ 0 (periods)",
-            );
-            if !(gamma.is_finite() && *gamma >= 1.0) {
-                c.err(
-                    format!("{m}.gamma"),
-                    format!("expected a peak enhancement γ ≥ 1, found {}", num(*gamma)),
-                );
-                ok = false;
-            }
-            if *components == 0 {
-                c.err(
-                    format!("{m}.components"),
-                    "expected at least one component, found 0",
-                );
-                ok = false;
-            }
-            ok
-        }
+        } => check_jonswap(c, m, (*hs, *tp, *gamma), *components, *ramp_periods),
         // the file is read (and its errors reported) when the case is loaded
         Motion::File { .. } => false,
     }
+}
+
+/// A regular wave at `m`: a period, a ramp, and exactly one of a height and a stroke.
+fn check_regular(
+    c: &mut Checker,
+    m: &str,
+    (height, stroke): (Option<f64>, Option<f64>),
+    period: f64,
+    ramp_periods: f64,
+) -> bool {
+    let mut ok = c.positive(&format!("{m}.period"), period, "a period > 0 (s)");
+    ok &= c.non_negative(
+        &format!("{m}.ramp_periods"),
+        ramp_periods,
+        "a ramp ≥ 0 (periods)",
+    );
+    match (height, stroke) {
+        (Some(h), None) => ok &= c.positive(&format!("{m}.height"), h, "a wave height > 0 (m)"),
+        (None, Some(st)) => ok &= c.positive(&format!("{m}.stroke"), st, "a stroke > 0 (m)"),
+        _ => {
+            c.err(m, "expected exactly one of `height` (m) and `stroke` (m)");
+            ok = false;
+        }
+    }
+    ok
+}
+
+/// A JONSWAP sea at `m`: its significant height, peak period, ramp, peak enhancement and
+/// number of components.
+fn check_jonswap(
+    c: &mut Checker,
+    m: &str,
+    (hs, tp, gamma): (f64, f64, f64),
+    components: u32,
+    ramp_periods: f64,
+) -> bool {
+    let mut ok = c.positive(&format!("{m}.hs"), hs, "a significant height > 0 (m)");
+    ok &= c.positive(&format!("{m}.tp"), tp, "a peak period > 0 (s)");
+    ok &= c.non_negative(
+        &format!("{m}.ramp_periods"),
+        ramp_periods,
+        "a ramp ≥ 0 (periods)",
+    );
+    if !(gamma.is_finite() && gamma >= 1.0) {
+        c.err(
+            format!("{m}.gamma"),
+            format!("expected a peak enhancement γ ≥ 1, found {}", num(gamma)),
+        );
+        ok = false;
+    }
+    if components == 0 {
+        c.err(
+            format!("{m}.components"),
+            "expected at least one component, found 0",
+        );
+        ok = false;
+    }
+    ok
 }
 
 /// The gauges and run-up ranges: unique non-empty names (shared), inside the walls' x
