@@ -1,7 +1,6 @@
 //! Errors of case files and `--set` overrides, with the file, line, column and dotted field
 //! path they refer to.
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// One error of a case file or of a `--set FIELD=VALUE` override.
@@ -9,7 +8,8 @@ use std::path::{Path, PathBuf};
 /// Displayed as `cases/x.ron:12:5: field `fluid.dx`: expected a spacing > 0 (m), found -0.01`;
 /// the parts that are `None` are left out. For an error of a `--set` item, `file` reads like
 /// `--set fluid.dx=-1` and there is no line or column.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{}{}: {}{message}", .file.display(), position(*.line, *.column), in_field(.field.as_deref()))]
 pub struct CaseError {
     /// The case file (or `--set PATH=VALUE` for an override).
     pub file: PathBuf,
@@ -74,29 +74,25 @@ pub(crate) fn set_origin(item: &str) -> PathBuf {
     PathBuf::from(format!("--set {item}"))
 }
 
-impl fmt::Display for CaseError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-            if let Some(column) = self.column {
-                write!(f, ":{column}")?;
-            }
-        }
-        f.write_str(": ")?;
-        if let Some(field) = &self.field {
-            write!(f, "field `{field}`: ")?;
-        }
-        f.write_str(&self.message)
+/// `:LINE:COLUMN`, `:LINE` or nothing (a column without a line is not shown).
+fn position(line: Option<usize>, column: Option<usize>) -> String {
+    match (line, column) {
+        (Some(line), Some(column)) => format!(":{line}:{column}"),
+        (Some(line), None) => format!(":{line}"),
+        (None, _) => String::new(),
     }
 }
 
-impl std::error::Error for CaseError {}
+/// ``field `PATH`: `` or nothing.
+pub(crate) fn in_field(field: Option<&str>) -> String {
+    field.map(|f| format!("field `{f}`: ")).unwrap_or_default()
+}
 
 /// Several case errors at once (all the validation errors of a case are reported together).
 ///
 /// Displayed one error a line, in order. Never empty when returned as an `Err`.
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Debug, PartialEq, Eq, Default, thiserror::Error)]
+#[error("{}", one_a_line(&.0))]
 pub struct CaseErrors(pub Vec<CaseError>);
 
 impl CaseErrors {
@@ -121,19 +117,14 @@ impl CaseErrors {
     }
 }
 
-impl fmt::Display for CaseErrors {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, e) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str("\n")?;
-            }
-            write!(f, "{e}")?;
-        }
-        Ok(())
-    }
+/// The errors, one a line.
+fn one_a_line(errors: &[CaseError]) -> String {
+    errors
+        .iter()
+        .map(CaseError::to_string)
+        .collect::<Vec<_>>()
+        .join("\n")
 }
-
-impl std::error::Error for CaseErrors {}
 
 impl From<CaseError> for CaseErrors {
     fn from(e: CaseError) -> Self {
@@ -219,5 +210,28 @@ mod tests {
         assert_eq!(es.to_string(), "a.ron: field `x`: one\na.ron: two");
         let single: CaseErrors = CaseError::new("b.ron", "three").into();
         assert_eq!(single.errors().len(), 1);
+    }
+
+    #[test]
+    fn a_column_without_a_line_is_not_shown() {
+        let e = CaseError {
+            column: Some(7),
+            ..CaseError::new("a.ron", "m")
+        };
+        assert_eq!(e.to_string(), "a.ron: m");
+        assert_eq!(CaseErrors::default().to_string(), "");
+        let e: &dyn std::error::Error = &e;
+        assert!(e.source().is_none());
+    }
+
+    #[test]
+    fn field_errors_display_their_path() {
+        use crate::validate::FieldError;
+        let e = FieldError::new("fluid.dx", "expected a spacing > 0 (m), found 0");
+        assert_eq!(
+            e.to_string(),
+            "field `fluid.dx`: expected a spacing > 0 (m), found 0"
+        );
+        assert_eq!(FieldError::new("", "no case").to_string(), "no case");
     }
 }

@@ -5,8 +5,8 @@
 //! errors are reported at once.
 
 use std::collections::HashMap;
-use std::fmt;
 
+use super::error::in_field;
 use super::schema::{Case, Output, Time};
 
 mod bbox;
@@ -21,7 +21,11 @@ use bbox::Bbox;
 use checker::{num, point, Checker};
 
 /// One validation error: a dotted field path and what is wrong with it.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// Displayed as ``field `fluid.dx`: expected a spacing > 0 (m), found -0.01``, or the message
+/// alone for an empty path.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{}{message}", in_field(Some(.path.as_str()).filter(|p| !p.is_empty())))]
 pub struct FieldError {
     /// Dotted path like `fluid.dx` or `fluid.blocks.1.radius`; empty for the case as a
     /// whole.
@@ -39,18 +43,6 @@ impl FieldError {
         }
     }
 }
-
-impl fmt::Display for FieldError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.path.is_empty() {
-            f.write_str(&self.message)
-        } else {
-            write!(f, "field `{}`: {}", self.path, self.message)
-        }
-    }
-}
-
-impl std::error::Error for FieldError {}
 
 /// Check `case`; returns all the errors found (empty if the case is valid).
 ///
