@@ -54,30 +54,7 @@ fn walk<'a>(root: &'a mut Value, parts: &[&str]) -> Result<&'a mut Value, String
                 }
                 m.get_mut(*part).ok_or("internal error")?
             }
-            Value::Array(a) => {
-                let n = a.len();
-                let last = k + 1 == parts.len();
-                let range = match (n, last) {
-                    (0, true) => "0 (to append)".to_string(),
-                    (0, false) => "none: it is empty".to_string(),
-                    (n, true) => format!("0 to {} ({n} to append)", n - 1),
-                    (n, false) => format!("0 to {}", n - 1),
-                };
-                let i: usize = part.parse().map_err(|_| {
-                    format!("expected an index into the list {here} ({range}), found `{part}`")
-                })?;
-                if i == n && last {
-                    // a placeholder shaped like its siblings, replaced by the caller
-                    let like = a.first().cloned().unwrap_or(Value::Null);
-                    a.push(like);
-                }
-                if i >= a.len() {
-                    return Err(format!(
-                        "expected an index into the list {here} ({range}), found {i}: out of range"
-                    ));
-                }
-                &mut a[i]
-            }
+            Value::Array(a) => list_element(a, part, &here, k + 1 == parts.len())?,
             other => {
                 let what = match other {
                     Value::Null => "None".to_string(),
@@ -91,6 +68,37 @@ fn walk<'a>(root: &'a mut Value, parts: &[&str]) -> Result<&'a mut Value, String
         };
     }
     Ok(cur)
+}
+
+/// The element `part` (an index) of the list `a` at `here`; with `last` (the path's last
+/// step), an index one past the end appends a placeholder shaped like the first element.
+fn list_element<'a>(
+    a: &'a mut Vec<Value>,
+    part: &str,
+    here: &str,
+    last: bool,
+) -> Result<&'a mut Value, String> {
+    let n = a.len();
+    let range = match (n, last) {
+        (0, true) => "0 (to append)".to_string(),
+        (0, false) => "none: it is empty".to_string(),
+        (n, true) => format!("0 to {} ({n} to append)", n - 1),
+        (n, false) => format!("0 to {}", n - 1),
+    };
+    let i: usize = part
+        .parse()
+        .map_err(|_| format!("expected an index into the list {here} ({range}), found `{part}`"))?;
+    if i == n && last {
+        // a placeholder shaped like its siblings, replaced by the caller
+        let like = a.first().cloned().unwrap_or(Value::Null);
+        a.push(like);
+    }
+    if i >= a.len() {
+        return Err(format!(
+            "expected an index into the list {here} ({range}), found {i}: out of range"
+        ));
+    }
+    Ok(&mut a[i])
 }
 
 /// Rephrase a serde message as "expected …, found …".
