@@ -49,7 +49,7 @@ pub use body_motion::{BodyMotion, NoBodies};
 pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};
-pub use stepper::Stepper;
+pub use stepper::{Stepper, StepperState};
 pub use tait::Tait;
 
 #[cfg(test)]

@@ -23,6 +23,54 @@ pub trait Stepper {
     fn steps(&self) -> u64;
     /// The last Δt (s); 0 before the first step.
     fn last_dt(&self) -> f64;
+    /// Force evaluations so far.
+    fn force_evaluations(&self) -> u64;
+    /// Heap bytes per particle the backend holds (for the run's summary).
+    fn bytes_per_particle(&self) -> f64;
+    /// Takes up a saved state (a checkpoint's), replacing the particles and the counters.
+    fn restore(&mut self, state: StepperState);
+}
+
+/// The state a checkpoint keeps of a [`Stepper`]: everything the next step depends on.
+#[derive(Clone, Debug)]
+pub struct StepperState {
+    /// The particles (in any order: the next step sorts them by cell and id).
+    pub particles: Particles,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Completed steps.
+    pub steps: u64,
+    /// Force evaluations so far.
+    pub force_evaluations: u64,
+    /// The last Δt (s).
+    pub last_dt: f64,
+}
+
+impl<T: Stepper + ?Sized> Stepper for Box<T> {
+    fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
+        (**self).step(motion)
+    }
+    fn particles(&self) -> &Particles {
+        (**self).particles()
+    }
+    fn time(&self) -> f64 {
+        (**self).time()
+    }
+    fn steps(&self) -> u64 {
+        (**self).steps()
+    }
+    fn last_dt(&self) -> f64 {
+        (**self).last_dt()
+    }
+    fn force_evaluations(&self) -> u64 {
+        (**self).force_evaluations()
+    }
+    fn bytes_per_particle(&self) -> f64 {
+        (**self).bytes_per_particle()
+    }
+    fn restore(&mut self, state: StepperState) {
+        (**self).restore(state)
+    }
 }
 
 impl<K: Kernel> Stepper for Solver<K> {
@@ -44,6 +92,22 @@ impl<K: Kernel> Stepper for Solver<K> {
 
     fn last_dt(&self) -> f64 {
         self.last_dt
+    }
+
+    fn force_evaluations(&self) -> u64 {
+        self.force_evaluations
+    }
+
+    fn bytes_per_particle(&self) -> f64 {
+        Solver::bytes_per_particle(self)
+    }
+
+    fn restore(&mut self, s: StepperState) {
+        self.particles = s.particles;
+        self.time = s.time;
+        self.steps = s.steps;
+        self.force_evaluations = s.force_evaluations;
+        self.last_dt = s.last_dt;
     }
 }
 

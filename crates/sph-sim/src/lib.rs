@@ -26,6 +26,7 @@ pub use error::SimError;
 pub use gauges::GateSeries;
 pub use recorders::{At, Recorder, RecorderState};
 pub use run::{
-    run, run_with_progress, NoProgress, Progress, ProgressInfo, RunOptions, RunReport, Sample,
+    run, run_with_progress, run_with_stepper, NoProgress, Progress, ProgressInfo, RunOptions,
+    RunReport, Sample,
 };
 pub use sph_case as case;

@@ -13,7 +13,7 @@ use crate::output::vtu::{write_vtu, Frame, Pvd};
 use sph_case::Case;
 use sph_kernels::{with_kernel, Kernel};
 use sph_physics::particles::Indexing;
-use sph_physics::{Particles, Solver};
+use sph_physics::{Particles, Solver, Stepper, StepperState};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -195,6 +195,17 @@ pub fn run_with_progress(
     observer: &mut (dyn FnMut(&Sample) + Send),
     progress: &mut (dyn Progress + Send),
 ) -> Result<RunReport> {
+    in_pool(opts, |threads| {
+        with_kernel!(case.fluid.kernel, K => {
+            let built = build(case);
+            let solver = Solver::<K>::new(built.particles.clone(), built.params.clone(), built.limit);
+            Run::<K, Solver<K>>::new(case, opts, threads, built, solver)?.run(observer, progress)
+        })
+    })
+}
+
+/// Runs `f(threads)` in a thread pool of `opts.threads` threads (default: all cores).
+fn in_pool<T: Send>(opts: &RunOptions, f: impl FnOnce(usize) -> Result<T> + Send) -> Result<T> {
     let threads = opts.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -203,10 +214,29 @@ pub fn run_with_progress(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
-    pool.install(|| {
+    pool.install(|| f(threads))
+}
+
+/// [`run_with_progress`] with another time-stepping backend: `make` builds it from the built
+/// case (its particles, parameters and grid limit), and the run loop, its recorders,
+/// checkpoints and outputs drive it through [`Stepper`] alone. The recorders interpolate with
+/// the case's kernel.
+///
+/// # Errors
+///
+/// As [`run`].
+pub fn run_with_stepper<S: Stepper + Send>(
+    case: &Case,
+    opts: &RunOptions,
+    make: impl FnOnce(&Built) -> S + Send,
+    observer: &mut (dyn FnMut(&Sample) + Send),
+    progress: &mut (dyn Progress + Send),
+) -> Result<RunReport> {
+    in_pool(opts, |threads| {
         with_kernel!(case.fluid.kernel, K => {
-            let mut r = Run::<K>::new(case, opts, threads)?;
-            r.run(observer, progress)
+            let built = build(case);
+            let stepper = make(&built);
+            Run::<K, S>::new(case, opts, threads, built, stepper)?.run(observer, progress)
         })
     })
 }
@@ -220,31 +250,39 @@ struct Schedule {
     vtu_index: usize,
 }
 
-/// One run in progress: the solver, its recorders and its schedule.
-struct Run<'a, K: Kernel> {
+/// One run in progress: the stepper, its recorders and its schedule.
+struct Run<'a, K: Kernel, S: Stepper> {
     case: &'a Case,
     opts: &'a RunOptions,
     threads: usize,
     built: Built,
-    solver: Solver<K>,
+    /// The kernel the recorders interpolate with (the case's, at its h).
+    kernel: K,
+    solver: S,
     recorders: Vec<Box<dyn Recorder<K>>>,
     sched: Schedule,
     pvd: Pvd,
     ckpt_path: PathBuf,
 }
 
-impl<'a, K: Kernel> Run<'a, K> {
-    /// Builds the case and, with `--restart` and a checkpoint present, takes up its state.
-    fn new(case: &'a Case, opts: &'a RunOptions, threads: usize) -> Result<Self> {
+impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
+    /// A run of the built case by `solver`; with `--restart` and a checkpoint present, it
+    /// takes up the checkpoint's state.
+    fn new(
+        case: &'a Case,
+        opts: &'a RunOptions,
+        threads: usize,
+        built: Built,
+        solver: S,
+    ) -> Result<Self> {
         let out = &opts.out_dir;
         std::fs::create_dir_all(out).map_err(io_at("creating", out))?;
-        let built = build(case);
         let end = case.time.end;
-        let solver = Solver::new(built.particles.clone(), built.params.clone(), built.limit);
         let mut r = Run {
             case,
             opts,
             threads,
+            kernel: K::new(built.params.h),
             recorders: recorders(case, &built),
             solver,
             sched: Schedule {
@@ -269,12 +307,13 @@ impl<'a, K: Kernel> Run<'a, K> {
     }
 
     fn restore(&mut self, c: Checkpoint) {
-        let s = &mut self.solver;
-        s.particles = c.particles;
-        s.time = c.time;
-        s.steps = c.steps;
-        s.force_evaluations = c.force_evaluations;
-        s.last_dt = c.last_dt;
+        self.solver.restore(StepperState {
+            particles: c.particles,
+            time: c.time,
+            steps: c.steps,
+            force_evaluations: c.force_evaluations,
+            last_dt: c.last_dt,
+        });
         self.sched.next_diag = c.next_diag;
         self.sched.next_vtu = c.next_vtu;
         self.sched.vtu_index = c.vtu_index;
@@ -291,11 +330,11 @@ impl<'a, K: Kernel> Run<'a, K> {
     fn checkpoint(&self) -> Checkpoint {
         let s = &self.solver;
         Checkpoint {
-            particles: s.particles.clone(),
-            time: s.time,
-            steps: s.steps,
-            force_evaluations: s.force_evaluations,
-            last_dt: s.last_dt,
+            particles: s.particles().clone(),
+            time: s.time(),
+            steps: s.steps(),
+            force_evaluations: s.force_evaluations(),
+            last_dt: s.last_dt(),
             next_diag: self.sched.next_diag,
             next_vtu: self.sched.next_vtu,
             vtu_index: self.sched.vtu_index,
@@ -313,11 +352,11 @@ impl<'a, K: Kernel> Run<'a, K> {
         let end = self.case.time.end;
         let ckpt_every = self.case.output.checkpoint_wall_s.unwrap_or(600.0);
         let start = Instant::now();
-        let steps0 = self.solver.steps;
+        let steps0 = self.solver.steps();
         let mut last_ckpt = Instant::now();
         let mut last_report = Instant::now();
         loop {
-            let t = self.solver.time;
+            let t = self.solver.time();
             let done = t >= end * (1.0 - 1e-12);
             if t >= self.sched.next_diag - 1e-12 || done {
                 self.sample(observer)?;
@@ -330,13 +369,13 @@ impl<'a, K: Kernel> Run<'a, K> {
             }
             self.solver.step(&self.built.motion);
             if last_report.elapsed().as_secs_f64() > 0.2 {
+                let s = &self.solver;
                 progress.update(&ProgressInfo {
-                    t: self.solver.time,
+                    t: s.time(),
                     end,
-                    steps: self.solver.steps,
-                    steps_per_s: (self.solver.steps - steps0) as f64
-                        / start.elapsed().as_secs_f64(),
-                    dt: self.solver.last_dt,
+                    steps: s.steps(),
+                    steps_per_s: (s.steps() - steps0) as f64 / start.elapsed().as_secs_f64(),
+                    dt: s.last_dt(),
                 });
                 last_report = Instant::now();
             }
@@ -347,16 +386,16 @@ impl<'a, K: Kernel> Run<'a, K> {
             }
         }
         progress.finish();
-        self.finish(start.elapsed().as_secs_f64(), self.solver.steps - steps0)
+        self.finish(start.elapsed().as_secs_f64(), self.solver.steps() - steps0)
     }
 
     /// One diagnostics sample: every recorder's row, then the observer.
     fn sample(&mut self, observer: &mut (dyn FnMut(&Sample) + Send)) -> Result<()> {
         let s = &self.solver;
-        let t = s.time;
-        let ps = &s.particles;
+        let t = s.time();
+        let ps = s.particles();
         if ps.x.iter().chain(ps.z.iter()).any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { t, step: s.steps });
+            return Err(SimError::Diverged { t, step: s.steps() });
         }
         // one fluid index per sample, shared by the probes and the gauges
         let index = self
@@ -367,19 +406,19 @@ impl<'a, K: Kernel> Run<'a, K> {
         let at = At {
             case: self.case,
             built: &self.built,
-            kernel: &s.kernel,
+            kernel: &self.kernel,
             particles: ps,
             index: index.as_ref(),
             t,
-            steps: s.steps,
-            last_dt: s.last_dt,
+            steps: s.steps(),
+            last_dt: s.last_dt(),
         };
         for r in &mut self.recorders {
             r.sample(&at);
         }
         observer(&Sample {
             t,
-            step: s.steps,
+            step: s.steps(),
             particles: ps,
             built: &self.built,
         });
@@ -392,9 +431,9 @@ impl<'a, K: Kernel> Run<'a, K> {
     /// `vtu/particles_NNNNN.vtu` of the current state, and `particles.pvd` rewritten.
     fn write_frame(&mut self) -> Result<()> {
         let out = &self.opts.out_dir;
-        let t = self.solver.time;
+        let t = self.solver.time();
         let name = format!("particles_{:05}.vtu", self.sched.vtu_index);
-        write_frame(&out.join("vtu").join(&name), &self.solver.particles, t)?;
+        write_frame(&out.join("vtu").join(&name), self.solver.particles(), t)?;
         self.pvd.push(t, format!("vtu/{name}"));
         let pvd = out.join("particles.pvd");
         self.pvd.write(&pvd).map_err(io_at("writing", &pvd))?;
@@ -419,8 +458,8 @@ impl<'a, K: Kernel> Run<'a, K> {
         let out = &self.opts.out_dir;
         self.write_tables()?;
         let s = &self.solver;
-        let n_total = s.particles.len();
-        let n_fluid = s.particles.n_fluid();
+        let n_total = s.particles().len();
+        let n_fluid = s.particles().n_fluid();
         let rate = |n: usize| {
             if wall > 0.0 {
                 n as f64 * steps as f64 / wall
@@ -433,11 +472,11 @@ impl<'a, K: Kernel> Run<'a, K> {
             particles: n_total,
             fluid_particles: n_fluid,
             boundary_particles: n_total - n_fluid,
-            steps: s.steps,
-            force_evaluations: s.force_evaluations,
+            steps: s.steps(),
+            force_evaluations: s.force_evaluations(),
             threads: self.threads,
             wall_time_s: wall,
-            simulated_time_s: s.time,
+            simulated_time_s: s.time(),
             particle_steps_per_s: rate(n_total),
             fluid_particle_steps_per_s: rate(n_fluid),
             peak_memory_bytes: peak_memory_bytes(),
@@ -446,7 +485,7 @@ impl<'a, K: Kernel> Run<'a, K> {
         };
         let path = out.join("summary.json");
         summary.write(&path).map_err(io_at("writing", &path))?;
-        write_oil_profile(out, &s.particles, &self.built)?;
+        write_oil_profile(out, s.particles(), &self.built)?;
         if self.ckpt_path.exists() {
             // the run finished: its checkpoint is no longer needed
             let _ = std::fs::remove_file(&self.ckpt_path);
