@@ -6,6 +6,8 @@
 //! the profile and target folder of the running test executable (`cargo build -p sph-cli
 //! --bin sph [--release]`), unless `SPH_BIN` names a binary to use instead.
 
+#![forbid(unsafe_code)]
+
 use sph_case::{load_case, Case, Probe};
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};

@@ -1,6 +1,8 @@
 //! Project tasks: `cargo xtask validate [CASE…] [--full]` runs the validation cases against their
 //! references; `cargo xtask bench` measures throughput (docs/performance.md).
 
+#![forbid(unsafe_code)]
+
 mod bench;
 mod validate;
 

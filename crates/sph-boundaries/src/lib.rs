@@ -5,6 +5,7 @@
 //! ([`bodies`]).
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod bodies;
 pub mod boom;

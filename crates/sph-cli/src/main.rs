@@ -1,5 +1,7 @@
 //! `sph`: run, check, study, sweep and render boomsph case files.
 
+#![forbid(unsafe_code)]
+
 use clap::{Parser, Subcommand};
 use sph_case::{load_case, Case};
 use sph_cli::check::check;

@@ -12,6 +12,7 @@
 //! - [`QuinticSpline`] (Morris, Fox & Zhu 1997), support 3h.
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod cubic_spline;
 mod quintic_spline;

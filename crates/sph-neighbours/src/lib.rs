@@ -10,6 +10,7 @@
 //!   where building a grid is not worth it. See `docs/architecture.md` for the measured choice.
 
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod cell_list;
 mod points;
