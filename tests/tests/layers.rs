@@ -19,10 +19,10 @@ const CRATES: [&str; 7] = [
 
 /// The modules of `sph-sim`, by level (a module may use those of lower levels).
 const SIM_LEVELS: [&[&str]; 6] = [
-    &["error", "output"],
+    &["error", "output", "progress"],
     &["build", "probes", "phase_diagnostics"],
     &["gauges"],
-    &["recorders"],
+    &["recorders", "report"],
     &["checkpoint"],
     &["run"],
 ];

@@ -18,7 +18,9 @@ pub mod gauges;
 pub mod output;
 pub mod phase_diagnostics;
 pub mod probes;
+pub mod progress;
 pub mod recorders;
+pub mod report;
 pub mod run;
 
 pub use build::{build, Built};

@@ -1,3 +1,4 @@
+use super::table::*;
 use super::*;
 
 fn sets(items: &[&str]) -> Vec<String> {

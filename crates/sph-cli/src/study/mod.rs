@@ -5,15 +5,18 @@
 //! the sampling uncertainty of docs/validation.md. The `oil-beach` validation case runs the same
 //! study at its coarse resolution and checks it.
 
-use crate::plot::{line_plot, oil_plots, Series, Style};
+use crate::plot::oil_plots;
 use anyhow::{anyhow, bail, Context, Result};
 use sph_case::{apply_overrides, load_case, parse_case_str, Block, Case};
-use sph_sim::output::atomic::write_atomic_string;
-use sph_sim::output::csv::CsvTable;
 use sph_sim::{run, GateSeries, RunOptions, RunReport};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+mod command;
+mod table;
+
+pub use command::{main, Args};
+pub use table::{table, write_outputs};
 
 /// One case of the study and the paper's answer for it.
 pub struct StudyCase {
@@ -58,10 +61,10 @@ pub const CASES: [StudyCase; 4] = [
 /// The study's case files as shipped in `cases/`, built into `sph` so that the study runs
 /// from any folder (`--cases DIR` reads them from a folder instead).
 const BUILT_IN: [&str; 4] = [
-    include_str!("../../../cases/oil-beach-no-boom.ron"),
-    include_str!("../../../cases/oil-beach-boom-0.ron"),
-    include_str!("../../../cases/oil-beach-boom-minus30.ron"),
-    include_str!("../../../cases/oil-beach-boom-plus30.ron"),
+    include_str!("../../../../cases/oil-beach-no-boom.ron"),
+    include_str!("../../../../cases/oil-beach-boom-0.ron"),
+    include_str!("../../../../cases/oil-beach-boom-minus30.ron"),
+    include_str!("../../../../cases/oil-beach-boom-plus30.ron"),
 ];
 
 /// Reads study case `k` from `dir/<name>.ron`, or from the copy built into `sph` when `dir` is
@@ -283,237 +286,4 @@ pub fn row_of(k: usize, shift: f64, report: &RunReport, wall: f64) -> Result<Stu
         particles: report.summary.particles,
         particle_steps_per_s: report.summary.particle_steps_per_s,
     })
-}
-
-fn fmt_pct(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:.1}")
-    } else {
-        "–".into()
-    }
-}
-
-/// The study's table in Markdown: one row per run, beside the paper's figures.
-pub fn table(rows: &[(String, Result<StudyRow>)], dx: f64) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "Oil past x = 12.5 m at t = {T_PAPER} s, dx = {dx} m (share of the oil mass; particles past / oil particles)\n"
-    );
-    let _ = writeln!(
-        s,
-        "| case | release shift | past (%) | particles past | under / over (%) | past at t = {T_BEFORE_WAVES} s, before the waves (%) | tunnelling (max inside) | paper (%) | paper (of 419) | end t (s) | past at end (%) | wall (s) |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for (label, r) in rows {
-        match r {
-            Ok(r) => {
-                let c = &CASES[r.case];
-                let _ = writeln!(
-                    s,
-                    "| {} | {:+} dx | {} | {:.0} / {} | {} / {} | {} | {:.0} | {:.2} | {} | {:.1} | {} | {:.0} |",
-                    c.label,
-                    r.shift,
-                    fmt_pct(r.at_paper.percent),
-                    r.at_paper.count,
-                    r.oil_particles,
-                    fmt_pct(r.at_paper.under),
-                    fmt_pct(r.at_paper.over),
-                    fmt_pct(r.before_waves.percent),
-                    r.max_inside,
-                    c.paper_percent,
-                    c.paper_count,
-                    r.at_end.t,
-                    fmt_pct(r.at_end.percent),
-                    r.wall_s
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(
-                    s,
-                    "| {label} | failed: {} ||||||||||| ",
-                    format!("{e:#}").replace('|', "/")
-                );
-            }
-        }
-    }
-    s
-}
-
-/// Writes `study.md`, `study.csv` and `passing.png` into `out`.
-pub fn write_outputs(out: &Path, rows: &[(String, Result<StudyRow>)], dx: f64) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    write_atomic_string(out.join("study.md"), &table(rows, dx))?;
-    let mut csv = CsvTable::new(&[
-        "case",
-        "shift_dx",
-        "t",
-        "passed_percent",
-        "passed_count",
-        "oil_particles",
-        "under_percent",
-        "over_percent",
-        "max_inside",
-        "before_waves_percent",
-        "paper_percent",
-        "end_t",
-        "end_passed_percent",
-        "wall_s",
-    ]);
-    let mut series = Vec::new();
-    for (label, r) in rows {
-        if let Ok(r) = r {
-            csv.push(vec![
-                r.case as f64,
-                r.shift,
-                r.at_paper.t,
-                r.at_paper.percent,
-                r.at_paper.count,
-                r.oil_particles as f64,
-                r.at_paper.under,
-                r.at_paper.over,
-                r.max_inside,
-                r.before_waves.percent,
-                CASES[r.case].paper_percent,
-                r.at_end.t,
-                r.at_end.percent,
-                r.wall_s,
-            ]);
-            series.push(Series::new(label.clone(), r.curve.clone(), Style::Line));
-        }
-    }
-    csv.write(&out.join("study.csv"))?;
-    for (k, c) in CASES.iter().enumerate() {
-        if rows
-            .iter()
-            .any(|(_, r)| r.as_ref().is_ok_and(|r| r.case == k))
-        {
-            series.push(Series::new(
-                format!("paper, {}", c.label),
-                vec![(T_PAPER, c.paper_percent)],
-                Style::Markers,
-            ));
-        }
-    }
-    line_plot(
-        &out.join("passing.png"),
-        &format!("Oil past x = 12.5 m (dx = {dx} m)"),
-        "t (s)",
-        "oil past the gate (%)",
-        &series,
-    )
-}
-
-/// The command line of `sph study`.
-#[derive(clap::Args)]
-pub struct Args {
-    /// Particle spacing (m); default 0.1 (0.05 with --full).
-    #[arg(long)]
-    pub dx: Option<f64>,
-    /// Run at the case files' resolution (dx = 0.05 m, docs/validation.md).
-    #[arg(long)]
-    pub full: bool,
-    /// End time (s); default 10 (the paper's time).
-    #[arg(long)]
-    pub end: Option<f64>,
-    /// Also run every case with the oil released ±dx/2 off in x (the sampling uncertainty).
-    #[arg(long)]
-    pub shifts: bool,
-    /// Only these cases (file stems, comma-separated; default all four).
-    #[arg(long, value_delimiter = ',')]
-    pub cases: Vec<String>,
-    /// Runs at once (default: as many as cores, at most the number of runs).
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Threads in all (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// Output folder (default `out/boom-study/dx<dx>`).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Neither VTU files nor pictures.
-    #[arg(long)]
-    pub no_vtu: bool,
-    /// Read the four case files from this folder (default: `cases/` of the current folder
-    /// when it holds them, else the copies built into `sph`).
-    #[arg(long, value_name = "DIR")]
-    pub cases_dir: Option<PathBuf>,
-}
-
-/// `sph study`: runs, writes, prints; whether every run succeeded.
-pub fn main(a: Args) -> Result<bool> {
-    let cases_dir = a.cases_dir.clone().or_else(|| {
-        let here = PathBuf::from("cases");
-        here.join(format!("{}.ron", CASES[0].name))
-            .is_file()
-            .then_some(here)
-    });
-    let dx = match (a.dx, a.full) {
-        (Some(d), _) => d,
-        (None, true) => read_study_case(cases_dir.as_deref(), 0)?.0.fluid.dx,
-        (None, false) => 0.1,
-    };
-    let cases: Vec<usize> = if a.cases.is_empty() {
-        (0..CASES.len()).collect()
-    } else {
-        a.cases
-            .iter()
-            .map(|n| {
-                CASES.iter().position(|c| c.name == n).ok_or_else(|| {
-                    anyhow!(
-                        "unknown study case `{n}`; known: {}",
-                        CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
-                    )
-                })
-            })
-            .collect::<Result<_>>()?
-    };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let threads = a.threads.unwrap_or(cores).max(1);
-    let shifts = if a.shifts {
-        vec![0.0, -0.5, 0.5]
-    } else {
-        vec![0.0]
-    };
-    let n_runs = cases.len() * shifts.len();
-    let out = a.out.unwrap_or_else(|| {
-        PathBuf::from("out")
-            .join("boom-study")
-            .join(format!("dx{dx}"))
-    });
-    let opts = StudyOptions {
-        dx,
-        end: a.end,
-        shifts,
-        cases,
-        jobs: a.jobs.unwrap_or(threads).min(n_runs),
-        threads,
-        cases_dir,
-        out: out.clone(),
-        vtu: !a.no_vtu,
-        render: !a.no_vtu,
-    };
-    eprintln!(
-        "boom study: {n_runs} runs at dx = {dx} m, {} at once, into {}",
-        opts.jobs,
-        out.display()
-    );
-    let t0 = Instant::now();
-    let rows = run_study(&opts);
-    write_outputs(&out, &rows, dx)?;
-    println!();
-    print!("{}", table(&rows, dx));
-    println!();
-    println!(
-        "{} runs in {:.0} s. Table: {}  curves: {}",
-        rows.len(),
-        t0.elapsed().as_secs_f64(),
-        out.join("study.md").display(),
-        out.join("passing.png").display()
-    );
-    println!(
-        "Per case in {}/<case>/: oil.csv, oil.png (passing share), oil_profile.png (oil along x), render/animation.gif and render/frame_*.png, particles.pvd (ParaView).",
-        out.display()
-    );
-    Ok(rows.iter().all(|(_, r)| r.is_ok()))
 }
