@@ -351,3 +351,85 @@ fn run_writes_its_outputs_and_no_temporary_files() {
         "probe pressure at t = 0: {p0} Pa"
     );
 }
+
+/// `sph run` of the tiny dam break into `out` with `extra` `--set` items.
+fn run_tiny(out: &Path, extra: &[&str], more: &[&str]) -> std::process::Output {
+    let mut args: Vec<String> = vec![
+        "run".into(),
+        case_path("dam-break.ron").display().to_string(),
+        "--quiet".into(),
+        "--no-vtu".into(),
+        "--out".into(),
+        out.display().to_string(),
+    ];
+    args.extend(tiny_dam_break_args());
+    for s in extra {
+        args.extend(["--set".to_string(), s.to_string()]);
+    }
+    args.extend(more.iter().map(|s| s.to_string()));
+    sph(&args)
+}
+
+#[test]
+fn a_diverging_run_exits_3_naming_the_particle_and_keeps_finite_tables() {
+    let dir = Scratch::new("cli-diverged");
+    let out_dir = dir.join("out");
+    // a Tait exponent of 10^6 makes the first pressure fluctuations overflow
+    let out = run_tiny(&out_dir, &["fluid.phases.0.gamma=1e6"], &[]);
+    assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    for word in [
+        "diverged",
+        "particle",
+        "phase",
+        "(x, z)",
+        "last good sample",
+    ] {
+        assert!(err.contains(word), "`{word}` missing from: {err}");
+    }
+    let diag = std::fs::read_to_string(out_dir.join("diagnostics.csv")).unwrap();
+    assert!(diag.lines().count() >= 2, "no sample written: {diag}");
+    let lower = diag.to_lowercase();
+    assert!(
+        !lower.contains("nan") && !lower.contains("inf"),
+        "a non-finite value reached diagnostics.csv: {diag}"
+    );
+    assert!(!out_dir.join("summary.json").exists());
+}
+
+#[test]
+fn thread_counts_outside_one_to_four_times_the_cores_are_refused() {
+    let dir = Scratch::new("cli-threads");
+    for n in ["0", "100000"] {
+        let out = run_tiny(&dir.join(n), &[], &["--threads", n]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "--threads {n}: {}",
+            describe(&out)
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--threads"), "--threads {n}: {err}");
+    }
+}
+
+#[test]
+fn a_run_removes_what_a_killed_run_left_half_written() {
+    let dir = Scratch::new("cli-stale-tmp");
+    let out_dir = dir.join("out");
+    std::fs::create_dir_all(out_dir.join("vtu")).unwrap();
+    let stale = [
+        out_dir.join(".diagnostics.csv.tmp4000000.3"),
+        out_dir
+            .join("vtu")
+            .join(".particles_00002.vtu.tmp4000000.7"),
+    ];
+    for f in &stale {
+        std::fs::write(f, b"half").unwrap();
+    }
+    let out = run_tiny(&out_dir, &["time.end=0.002"], &[]);
+    assert!(out.status.success(), "{}", describe(&out));
+    for f in &stale {
+        assert!(!f.exists(), "{} is still there", f.display());
+    }
+}

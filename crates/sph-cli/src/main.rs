@@ -10,7 +10,7 @@ use sph_cli::progress::Bar;
 use sph_cli::render::{render, RenderOptions};
 use sph_cli::study;
 use sph_cli::sweep::{sweep, SweepError, SweepOptions};
-use sph_sim::{run_with_progress, RunOptions};
+use sph_sim::{run_with_progress, RunOptions, SimError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -148,7 +148,7 @@ fn main() -> ExitCode {
             }
             Err(e) => {
                 eprintln!("{e}");
-                ExitCode::from(2)
+                ExitCode::from(status::BAD_INPUT)
             }
         },
         Command::Study(args) => match study::main(args) {
@@ -173,7 +173,7 @@ fn main() -> ExitCode {
                 Ok(c) => c,
                 Err(e) => {
                     eprintln!("{e}");
-                    return ExitCode::from(2);
+                    return ExitCode::from(status::BAD_INPUT);
                 }
             };
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&c.name));
@@ -186,8 +186,45 @@ fn main() -> ExitCode {
     }
 }
 
-/// `sph run`: exit status 0 on success, 1 when the run (or its pictures) failed.
+/// Exit statuses of `sph` (README "Exit statuses").
+mod status {
+    /// A run failed (an I/O error, a picture that could not be drawn).
+    pub const FAILED: u8 = 1;
+    /// Bad input: a case file, a command-line value, a checkpoint that cannot be used.
+    pub const BAD_INPUT: u8 = 2;
+    /// The simulation diverged (a non-finite state); the outputs up to the last good sample
+    /// are written.
+    pub const DIVERGED: u8 = 3;
+}
+
+/// The exit status of a failed run.
+fn failure_status(e: &anyhow::Error) -> u8 {
+    match e.downcast_ref::<SimError>() {
+        Some(SimError::Diverged { .. }) => status::DIVERGED,
+        Some(SimError::Checkpoint { .. }) => status::BAD_INPUT,
+        _ => status::FAILED,
+    }
+}
+
+/// `--threads N` must be 1 to four times the cores.
+fn check_threads(threads: Option<usize>) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match threads {
+        Some(n) if n == 0 || n > 4 * cores => Err(format!(
+            "--threads {n}: expected 1 to {} (four times the {cores} cores)",
+            4 * cores
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// `sph run`: exit status 0 on success, 1 when the run (or its pictures) failed, 2 for a
+/// checkpoint that cannot be used, 3 when the simulation diverged.
 fn run_command(c: &Case, opts: &RunOptions, quiet: bool, render: bool) -> ExitCode {
+    if let Err(e) = check_threads(opts.threads) {
+        eprintln!("error: {e}");
+        return ExitCode::from(status::BAD_INPUT);
+    }
     let mut bar = Bar::new(c.time.end, quiet);
     let report = run_with_progress(c, opts, &mut |_| {}, &mut bar)
         .map_err(anyhow::Error::from)
@@ -196,7 +233,7 @@ fn run_command(c: &Case, opts: &RunOptions, quiet: bool, render: bool) -> ExitCo
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e:#}");
-            return ExitCode::FAILURE;
+            return ExitCode::from(failure_status(&e));
         }
     };
     let s = &r.summary;
@@ -247,7 +284,7 @@ fn sweep_command(opts: SweepOptions) -> ExitCode {
         }
         Err(e @ SweepError::Arguments(_)) => {
             eprintln!("{e}");
-            ExitCode::from(2)
+            ExitCode::from(status::BAD_INPUT)
         }
         Err(e) => {
             eprintln!("error: {e}");

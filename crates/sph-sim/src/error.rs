@@ -47,13 +47,31 @@ pub enum SimError {
         /// The output folder.
         dir: PathBuf,
     },
-    /// The state became non-finite.
-    #[error("the simulation diverged at t = {t:.6} s (step {step}): non-finite positions")]
+    /// A particle's state became non-finite: the run stopped after the step that made it,
+    /// with the tables of the last good sample written.
+    #[error(
+        "the simulation diverged at t = {t:.6} s (step {step}): {quantity} of {} particle {id} (phase {phase}) at (x, z) = ({x:.6}, {z:.6}) m is {value}; the outputs up to the last good sample are written",
+        if *fluid { "fluid" } else { "boundary" }
+    )]
     Diverged {
-        /// Simulated time of the sample that found it (s).
+        /// Simulated time after the step (s).
         t: f64,
         /// Steps done.
         step: u64,
+        /// The particle's id.
+        id: u32,
+        /// Its phase.
+        phase: u8,
+        /// Whether it is a fluid particle.
+        fluid: bool,
+        /// Its position (m; possibly itself non-finite).
+        x: f64,
+        /// Its position (m).
+        z: f64,
+        /// The first non-finite quantity: `x`, `z`, `vx`, `vz`, `rho` or `p`.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
     },
     /// The thread pool could not be built.
     #[error("building the thread pool")]

@@ -8,6 +8,7 @@ use super::gauges::oil_profile;
 use super::probes::ProbeIndex;
 use super::recorders::{recorders, At, Recorder};
 use crate::error::{io_at, Result, SimError};
+use crate::output::atomic::remove_stale_temporaries;
 use crate::output::csv::CsvTable;
 use crate::output::summary::{peak_memory_bytes, Summary};
 use crate::output::vtu::{write_vtu, Frame, Pvd};
@@ -155,6 +156,9 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
     ) -> Result<Self> {
         let out = &opts.out_dir;
         std::fs::create_dir_all(out).map_err(io_at("creating", out))?;
+        // what a killed run was writing when it died
+        remove_stale_temporaries(out);
+        remove_stale_temporaries(&out.join("vtu"));
         let end = case.time.end;
         let mut r = Run {
             case,
@@ -246,6 +250,11 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                 break;
             }
             self.solver.step(&self.built.motion);
+            if let Some(e) = first_non_finite(&self.solver) {
+                // the recorders hold the rows of the last good sample
+                self.write_tables()?;
+                return Err(e);
+            }
             if last_report.elapsed().as_secs_f64() > 0.2 {
                 let s = &self.solver;
                 progress.update(&ProgressInfo {
@@ -272,9 +281,6 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         let s = &self.solver;
         let t = s.time();
         let ps = s.particles();
-        if ps.x.iter().chain(ps.z.iter()).any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { t, step: s.steps() });
-        }
         // one fluid index per sample, shared by the probes and the gauges
         let index = self
             .recorders
@@ -389,6 +395,41 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             out_dir: out.clone(),
         })
     }
+}
+
+/// The first particle (in array order) whose position, velocity, density or pressure is not
+/// finite, as the error that stops the run.
+fn first_non_finite<S: Stepper>(s: &S) -> Option<SimError> {
+    let ps = s.particles();
+    let i = (0..ps.len()).find(|&i| {
+        !(ps.x[i].is_finite()
+            && ps.z[i].is_finite()
+            && ps.vx[i].is_finite()
+            && ps.vz[i].is_finite()
+            && ps.rho[i].is_finite()
+            && ps.p[i].is_finite())
+    })?;
+    let (quantity, value) = [
+        ("x", ps.x[i]),
+        ("z", ps.z[i]),
+        ("vx", ps.vx[i]),
+        ("vz", ps.vz[i]),
+        ("rho", ps.rho[i]),
+        ("p", ps.p[i]),
+    ]
+    .into_iter()
+    .find(|(_, v)| !v.is_finite())?;
+    Some(SimError::Diverged {
+        t: s.time(),
+        step: s.steps(),
+        id: ps.id[i],
+        phase: ps.phase[i],
+        fluid: ps.kind[i] == sph_physics::Kind::Fluid,
+        x: ps.x[i],
+        z: ps.z[i],
+        quantity,
+        value,
+    })
 }
 
 /// For a case with oil: `oil_profile.csv`, the final oil thickness along x.

@@ -161,6 +161,36 @@ pub fn sync_and_rename(tmp: &Path, path: &Path) -> io::Result<()> {
     )))
 }
 
+/// Removes the temporary files that a killed writer left in `dir` (names `.{name}.tmp{pid}.{n}`
+/// of another process than this one, as [`temp_path_beside`] and [`write_atomic`] make them);
+/// the number removed. A missing folder holds none.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return 0;
+    };
+    let own = format!(".tmp{}.", std::process::id());
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.strip_prefix('.') else {
+            continue;
+        };
+        let Some(k) = rest.rfind(".tmp") else {
+            continue;
+        };
+        let tail = &rest[k + 4..];
+        let pid_digits = tail.chars().take_while(char::is_ascii_digit).count();
+        let stale = pid_digits > 0
+            && tail[pid_digits..].starts_with('.')
+            && !rest[k..].starts_with(&own)
+            && e.file_type().is_ok_and(|t| t.is_file());
+        if stale && fs::remove_file(e.path()).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
 /// Writes `path` atomically: `write` fills a temporary file from [`temp_path_beside`], which is
 /// then synced and renamed over `path`; on error the temporary file is removed. For writers
 /// that want a path (image encoders), where [`write_atomic`] hands out a stream.
@@ -230,6 +260,35 @@ mod tests {
             .collect();
         names.sort();
         names
+    }
+
+    #[test]
+    fn stale_temporaries_of_other_processes_are_removed() {
+        let dir = TestDir::new("stale-tmp");
+        let d = dir.path();
+        for name in [
+            ".a.csv.tmp999999.0",
+            ".b.png.tmp123.4.png",
+            "keep.csv",
+            ".hidden",
+            "x.tmp1.2",
+        ] {
+            fs::write(d.join(name), b"x").unwrap();
+        }
+        let own = format!(".c.csv.tmp{}.0", std::process::id());
+        fs::write(d.join(&own), b"x").unwrap();
+        assert_eq!(remove_stale_temporaries(d), 2);
+        let mut left = dir_entries(d);
+        left.sort();
+        let mut want = vec![
+            ".hidden".to_string(),
+            "keep.csv".into(),
+            "x.tmp1.2".into(),
+            own,
+        ];
+        want.sort();
+        assert_eq!(left, want);
+        assert_eq!(remove_stale_temporaries(&d.join("missing")), 0);
     }
 
     #[test]
