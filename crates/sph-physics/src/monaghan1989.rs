@@ -159,12 +159,12 @@ pub(crate) fn advance(
                 Stage::CorrectorFinal => 2.0 * r_half - srho[i],
             };
             *rhoi = new_rho;
-            let mut st = [*xi, *zi, *vxi, *vzi];
             match kind[i] {
                 Kind::Fluid => {
                     let saved = [sx[i], sz[i], svx[i], svz[i]];
                     let a = [rates.ax[i], rates.az[i]];
-                    st = advance_fluid(saved, a, half, dt, stage, &params.damping);
+                    [*xi, *zi, *vxi, *vzi] =
+                        advance_fluid(saved, a, half, dt, stage, &params.damping);
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
@@ -176,12 +176,11 @@ pub(crate) fn advance(
                     let new_rho = *rhoi;
                     if body[i] != FIXED_BODY {
                         let k = id[i] as usize;
-                        st = motion.state(body[i], x0[k], z0[k], t_target);
+                        [*xi, *zi, *vxi, *vzi] = motion.state(body[i], x0[k], z0[k], t_target);
                     }
                     *pi = eos[0].pressure(new_rho);
                 }
             }
-            [*xi, *zi, *vxi, *vzi] = st;
         });
 }
 

@@ -401,6 +401,19 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
 /// finite, as the error that stops the run.
 fn first_non_finite<S: Stepper>(s: &S) -> Option<SimError> {
     let ps = s.particles();
+    // One branch-free pass first: (x + z + vx + vz + ρ + p)·0 is NaN exactly when one of
+    // them is not finite (an infinity times zero is NaN; a finite sum times zero is 0).
+    let any_bad =
+        ps.x.iter()
+            .zip(&ps.z)
+            .zip(ps.vx.iter().zip(&ps.vz))
+            .zip(ps.rho.iter().zip(&ps.p))
+            .fold(false, |bad, (((x, z), (vx, vz)), (rho, p))| {
+                bad | ((x + z + vx + vz + rho + p) * 0.0).is_nan()
+            });
+    if !any_bad {
+        return None;
+    }
     let i = (0..ps.len()).find(|&i| {
         !(ps.x[i].is_finite()
             && ps.z[i].is_finite()
