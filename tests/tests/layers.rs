@@ -22,8 +22,8 @@ const SIM_LEVELS: [&[&str]; 6] = [
     &["error", "output", "progress"],
     &["build", "probes", "phase_diagnostics"],
     &["gauges"],
-    &["recorders", "report"],
-    &["checkpoint"],
+    &["recorders"],
+    &["checkpoint", "report"],
     &["run"],
 ];
 

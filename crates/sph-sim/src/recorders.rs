@@ -16,6 +16,17 @@ use sph_case::Case;
 use sph_kernels::Kernel;
 use sph_physics::{fixed_chunk_sum, Kind, Particles};
 
+/// The files of the fixed recorders, in the order of [`recorders`] (and of
+/// [`crate::RunReport`]'s fields): diagnostics, probes, gauges, bodies, oil. The phase tables
+/// follow as `phase_<name>.csv`.
+pub const TABLE_FILES: [&str; 5] = [
+    "diagnostics.csv",
+    "probes.csv",
+    "gauges.csv",
+    "bodies.csv",
+    "oil.csv",
+];
+
 /// The state a recorder sees at a sample: always between steps, after the corrector.
 pub struct At<'a, K: Kernel> {
     /// The case being run.
@@ -135,7 +146,7 @@ impl Default for Diagnostics {
 
 impl<K: Kernel> Recorder<K> for Diagnostics {
     fn file(&self) -> String {
-        "diagnostics.csv".into()
+        TABLE_FILES[0].into()
     }
     fn table(&self) -> &CsvTable {
         &self.0
@@ -220,7 +231,7 @@ impl Probes {
 
 impl<K: Kernel> Recorder<K> for Probes {
     fn file(&self) -> String {
-        "probes.csv".into()
+        TABLE_FILES[1].into()
     }
     fn table(&self) -> &CsvTable {
         &self.table
@@ -258,7 +269,7 @@ impl Gauges {
 
 impl<K: Kernel> Recorder<K> for Gauges {
     fn file(&self) -> String {
-        "gauges.csv".into()
+        TABLE_FILES[2].into()
     }
     fn table(&self) -> &CsvTable {
         &self.0
@@ -293,7 +304,7 @@ impl Bodies {
 
 impl<K: Kernel> Recorder<K> for Bodies {
     fn file(&self) -> String {
-        "bodies.csv".into()
+        TABLE_FILES[3].into()
     }
     fn table(&self) -> &CsvTable {
         &self.0
@@ -324,7 +335,7 @@ impl Oil {
 
 impl<K: Kernel> Recorder<K> for Oil {
     fn file(&self) -> String {
-        "oil.csv".into()
+        TABLE_FILES[4].into()
     }
     fn table(&self) -> &CsvTable {
         &self.table

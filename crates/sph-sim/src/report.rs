@@ -4,6 +4,7 @@ use crate::error::{io_at, Result, SimError};
 use crate::gauges::GateSeries;
 use crate::output::csv::CsvTable;
 use crate::output::summary::Summary;
+use crate::recorders::TABLE_FILES;
 use std::path::{Path, PathBuf};
 
 /// What a run produced.
@@ -27,17 +28,6 @@ pub struct RunReport {
     /// The output folder.
     pub out_dir: PathBuf,
 }
-
-/// The files of a run's fixed time-series tables, in the order of [`RunReport`]'s fields
-/// (diagnostics, probes, gauges, bodies, oil): the first five recorders of
-/// [`recorders`](super::recorders::recorders), read back by [`RunReport::read`].
-const TABLE_FILES: [&str; 5] = [
-    "diagnostics.csv",
-    "probes.csv",
-    "gauges.csv",
-    "bodies.csv",
-    "oil.csv",
-];
 
 impl RunReport {
     /// The report of a finished run, read back from its output folder `dir` (`summary.json`
