@@ -11,7 +11,7 @@ use crate::recorders::RecorderState;
 use serde::{Deserialize, Serialize};
 use sph_case::Case;
 use sph_physics::particles::{Array, ArrayMut};
-use sph_physics::{Kind, Particles};
+use sph_physics::{Kind, Particles, StepperState};
 use std::path::Path;
 
 const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-2\n";
@@ -19,16 +19,8 @@ const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-2\n";
 /// What a checkpoint holds.
 #[derive(Clone, Debug)]
 pub struct Checkpoint {
-    /// Particle state.
-    pub particles: Particles,
-    /// Simulated time (s).
-    pub time: f64,
-    /// Steps.
-    pub steps: u64,
-    /// Force evaluations.
-    pub force_evaluations: u64,
-    /// The last time step (s).
-    pub last_dt: f64,
+    /// The stepper's state: particles, time, steps, force evaluations, last Δt.
+    pub stepper: StepperState,
     /// Next diagnostics time (s).
     pub next_diag: f64,
     /// Next VTU time (s).
@@ -73,14 +65,15 @@ fn case_key(case: &Case) -> serde_json::Value {
 
 /// Writes a checkpoint atomically.
 pub fn write(path: &Path, case: &Case, c: &Checkpoint) -> Result<()> {
-    let ps = &c.particles;
+    let st = &c.stepper;
+    let ps = &st.particles;
     let header = Header {
         case: case_key(case),
         n: ps.len(),
-        time: c.time,
-        steps: c.steps,
-        force_evaluations: c.force_evaluations,
-        last_dt: c.last_dt,
+        time: st.time,
+        steps: st.steps,
+        force_evaluations: st.force_evaluations,
+        last_dt: st.last_dt,
         next_diag: c.next_diag,
         next_vtu: c.next_vtu,
         vtu_index: c.vtu_index,
@@ -190,11 +183,13 @@ pub fn read(path: &Path, case: &Case) -> Result<Checkpoint> {
     let ps = read_particles(&mut r, header.n)?;
     check_particles(&ps, case).map_err(|reason| refused(path, &reason))?;
     Ok(Checkpoint {
-        particles: ps,
-        time: header.time,
-        steps: header.steps,
-        force_evaluations: header.force_evaluations,
-        last_dt: header.last_dt,
+        stepper: StepperState {
+            particles: ps,
+            time: header.time,
+            steps: header.steps,
+            force_evaluations: header.force_evaluations,
+            last_dt: header.last_dt,
+        },
         next_diag: header.next_diag,
         next_vtu: header.next_vtu,
         vtu_index: header.vtu_index,

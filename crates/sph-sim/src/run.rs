@@ -189,13 +189,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
     }
 
     fn restore(&mut self, c: Checkpoint) {
-        self.solver.restore(StepperState {
-            particles: c.particles,
-            time: c.time,
-            steps: c.steps,
-            force_evaluations: c.force_evaluations,
-            last_dt: c.last_dt,
-        });
+        self.solver.restore(c.stepper);
         self.sched.next_diag = c.next_diag;
         self.sched.next_vtu = c.next_vtu;
         self.sched.vtu_index = c.vtu_index;
@@ -212,11 +206,13 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
     fn checkpoint(&self) -> Checkpoint {
         let s = &self.solver;
         Checkpoint {
-            particles: s.particles().clone(),
-            time: s.time(),
-            steps: s.steps(),
-            force_evaluations: s.force_evaluations(),
-            last_dt: s.last_dt(),
+            stepper: StepperState {
+                particles: s.particles().clone(),
+                time: s.time(),
+                steps: s.steps(),
+                force_evaluations: s.force_evaluations(),
+                last_dt: s.last_dt(),
+            },
             next_diag: self.sched.next_diag,
             next_vtu: self.sched.next_vtu,
             vtu_index: self.sched.vtu_index,
