@@ -164,15 +164,6 @@ impl OilRoutes {
     }
 }
 
-/// The first oil gate of an `oil.csv` header: the index of its `<gate>_passed_percent` column
-/// and the gate's name; `None` without a gate.
-pub fn first_gate(header: &[String]) -> Option<(usize, String)> {
-    header
-        .iter()
-        .enumerate()
-        .find_map(|(j, h)| Some((j, h.strip_suffix("_passed_percent")?.to_string())))
-}
-
 /// One oil gate's time series, read from the columns of `oil.csv` that [`oil_header`] names:
 /// the typed form in which the sweep, the boom study and the renderer read a run's oil.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -218,11 +209,6 @@ impl GateSeries {
     /// The first gate of an `oil.csv` table (the one a study or a sweep reports).
     pub fn first(oil: &CsvTable) -> Option<GateSeries> {
         GateSeries::all(oil).into_iter().next()
-    }
-
-    /// Whether the gate is a boom's (it has the tunnelling count and the route split).
-    pub fn is_boom(&self) -> bool {
-        self.inside_count.is_some()
     }
 }
 

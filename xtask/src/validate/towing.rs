@@ -77,9 +77,19 @@ fn tow(ctx: &Ctx, speed: f64, end: f64, threads: usize) -> Result<Tow> {
         t.column(c)
             .ok_or_else(|| anyhow!("{}: no column {c}", dir.display()))
     };
-    let t = col(&r.oil, "t")?;
-    let escaped = col(&r.oil, "escaped_passed_percent")?;
-    let inside = col(&r.oil, "boom_inside_count")?;
+    let gates = r.gates();
+    let gate = |name: &str| {
+        gates
+            .iter()
+            .find(|g| g.name == name)
+            .ok_or_else(|| anyhow!("{}: no oil gate `{name}`", dir.display()))
+    };
+    let escaped_gate = gate("escaped")?;
+    let (t, escaped) = (escaped_gate.t.clone(), escaped_gate.passed_percent.clone());
+    let inside = gate("boom")?
+        .inside_count
+        .clone()
+        .ok_or_else(|| anyhow!("{}: gate `boom` is not a boom's", dir.display()))?;
     let bt = col(&r.bodies, "t")?;
     let bx = col(&r.bodies, "boom_x")?;
     let boom_ok = bt
