@@ -189,6 +189,24 @@ pub enum Array<'a> {
     Kind(&'a [Kind]),
 }
 
+impl Array<'_> {
+    /// The number of values.
+    pub fn len(&self) -> usize {
+        match self {
+            Array::F64(v) => v.len(),
+            Array::U8(v) => v.len(),
+            Array::U16(v) => v.len(),
+            Array::U32(v) => v.len(),
+            Array::Kind(v) => v.len(),
+        }
+    }
+
+    /// Whether the array is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// A mutable per-particle array ([`Particles::for_each_array_mut`]).
 #[derive(Debug)]
 pub enum ArrayMut<'a> {
@@ -280,16 +298,6 @@ impl Particles {
     pub fn n_fluid(&self) -> usize {
         self.kind.iter().filter(|&&k| k == Kind::Fluid).count()
     }
-
-    /// The f64 arrays by name, as [`Particles::for_each_array`] (a convenience for writers
-    /// of float fields).
-    pub fn for_each_f64_array<F: FnMut(&'static str, Indexing, &[f64])>(&self, mut f: F) {
-        self.for_each_array(|name, ix, a| {
-            if let Array::F64(v) = a {
-                f(name, ix, v)
-            }
-        });
-    }
 }
 
 #[cfg(test)]
@@ -332,20 +340,17 @@ mod tests {
         ps.push(particle(0.5));
         let mut seen = Vec::new();
         ps.for_each_array(|name, ix, a| {
-            let len = match a {
-                Array::F64(v) => v.len(),
-                Array::U8(v) => v.len(),
-                Array::U16(v) => v.len(),
-                Array::U32(v) => v.len(),
-                Array::Kind(v) => v.len(),
-            };
-            assert_eq!(len, 1, "{name}");
+            assert_eq!(a.len(), 1, "{name}");
             seen.push(ArrayInfo { name, indexing: ix });
         });
         assert_eq!(seen, Particles::ARRAYS);
         assert_eq!(seen.len(), 16);
         let mut f64s = 0;
-        ps.for_each_f64_array(|_, _, v| f64s += v.len());
+        ps.for_each_array(|_, _, a| {
+            if let Array::F64(v) = a {
+                f64s += v.len()
+            }
+        });
         assert_eq!(f64s, 11);
         ps.for_each_array_mut(|name, _, a| {
             if let (ArrayMut::F64(v), "rho") = (a, name) {

@@ -21,16 +21,6 @@ use vtkio::model::{
 use super::atomic::write_atomic_string;
 use sph_physics::particles::Array;
 
-fn array_len(a: &Array) -> usize {
-    match a {
-        Array::F64(v) => v.len(),
-        Array::U8(v) => v.len(),
-        Array::U16(v) => v.len(),
-        Array::U32(v) => v.len(),
-        Array::Kind(v) => v.len(),
-    }
-}
-
 /// A VTK point-data attribute of one extra array.
 fn attribute(name: &str, a: &Array) -> Attribute {
     match a {
@@ -89,7 +79,7 @@ impl Frame<'_> {
             ("id", self.id.len()),
             ("body", self.body.len()),
         ];
-        let extra = self.extra.iter().map(|(name, a)| (*name, array_len(a)));
+        let extra = self.extra.iter().map(|(name, a)| (*name, a.len()));
         let lens = lens.into_iter().chain(extra);
         for (name, len) in lens {
             if len != n {
