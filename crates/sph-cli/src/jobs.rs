@@ -6,6 +6,14 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+/// The number of cores (1 where it cannot be told): the default thread budget of `sph run`,
+/// `sph sweep` and `sph study`.
+pub fn cores() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
 /// Runs `work(k)` for every k in `0..n`, at most `jobs` at a time; `Err(message)` for an item
 /// whose work panicked.
 pub fn run_queue<R: Send>(

@@ -208,7 +208,7 @@ fn failure_status(e: &anyhow::Error) -> u8 {
 
 /// `--threads N` must be 1 to four times the cores.
 fn check_threads(threads: Option<usize>) -> Result<(), String> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = sph_cli::jobs::cores();
     match threads {
         Some(n) if n == 0 || n > 4 * cores => Err(format!(
             "--threads {n}: expected 1 to {} (four times the {cores} cores)",

@@ -283,6 +283,28 @@ fn boundary_particle(w: &WallParticle, body: u16, rho_ref: f64, dx: f64) -> NewP
     }
 }
 
+/// Pushes `walls` onto `ps` as the boundary particles of `body`; the ids and face normals of
+/// those `on_face` says are on the body's face (the layer the force is taken over).
+fn push_body(
+    ps: &mut Particles,
+    walls: impl IntoIterator<Item = WallParticle>,
+    body: u16,
+    rho_ref: f64,
+    dx: f64,
+    on_face: impl Fn(&WallParticle) -> bool,
+) -> (Vec<u32>, Vec<(f64, f64)>) {
+    let mut face = Vec::new();
+    let mut face_normals = Vec::new();
+    for w in walls {
+        if on_face(&w) {
+            face.push(ps.len() as u32);
+            face_normals.push((w.normal.x, w.normal.y));
+        }
+        ps.push(boundary_particle(&w, body, rho_ref, dx));
+    }
+    (face, face_normals)
+}
+
 /// A paddle's particles (pushed onto `ps` as body `body`) and its body record.
 fn paddle_body(
     case: &Case,
@@ -297,18 +319,10 @@ fn paddle_body(
     let g = case.gravity_magnitude();
     let (law, info) = paddle_law(paddle, case.paddle_depth(paddle), g)
         .unwrap_or_else(|e| panic!("paddle `{}`: {e} (the case was not validated)", paddle.name));
-    let mut face = Vec::new();
-    let mut face_normals = Vec::new();
-    for w in WallSet::new(vec![case.paddle_line(paddle)]).particles(dx, layers) {
-        if w.pos.y <= z0 {
-            continue; // the bed's particles are below
-        }
-        if paddle.x - w.pos.x < dx {
-            face.push(ps.len() as u32);
-            face_normals.push((w.normal.x, w.normal.y));
-        }
-        ps.push(boundary_particle(&w, body, rho_ref, dx));
-    }
+    let walls = WallSet::new(vec![case.paddle_line(paddle)]).particles(dx, layers);
+    // the bed's particles are below the paddle's bottom
+    let own = walls.into_iter().filter(|w| w.pos.y > z0);
+    let (face, face_normals) = push_body(ps, own, body, rho_ref, dx, |w| paddle.x - w.pos.x < dx);
     BuiltBody {
         name: paddle.name.clone(),
         law: BodyLaw::Piston(law),
@@ -332,15 +346,9 @@ fn boom_body(
     let rho_ref = case.fluid.phases[0].rho0;
     let boom = case.boom_of(spec);
     let outline = WallSet::new(vec![boom.wall_line()]);
-    let mut face = Vec::new();
-    let mut face_normals = Vec::new();
-    for w in boom.particles(dx, layers) {
-        if outline.query(w.pos).is_some_and(|q| q.distance < dx) {
-            face.push(ps.len() as u32);
-            face_normals.push((w.normal.x, w.normal.y));
-        }
-        ps.push(boundary_particle(&w, body, rho_ref, dx));
-    }
+    let (face, face_normals) = push_body(ps, boom.particles(dx, layers), body, rho_ref, dx, |w| {
+        outline.query(w.pos).is_some_and(|q| q.distance < dx)
+    });
     BuiltBody {
         name: spec.name.clone(),
         law: match spec.motion {

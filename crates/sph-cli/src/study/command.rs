@@ -69,7 +69,7 @@ pub fn main(a: Args) -> Result<bool> {
             })
             .collect::<Result<_>>()?
     };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = crate::jobs::cores();
     let threads = a.threads.unwrap_or(cores).max(1);
     let shifts = if a.shifts {
         vec![0.0, -0.5, 0.5]

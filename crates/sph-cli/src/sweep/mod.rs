@@ -18,6 +18,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use crate::jobs::cores;
 use crate::plot::oil_plots;
 use sph_case::{load_case, Case};
 use sph_sim::output::csv::CsvTable;
@@ -184,13 +185,6 @@ fn one_line(msg: &str) -> String {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join("; ")
-}
-
-/// The number of cores.
-fn cores() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
 }
 
 /// Runs a sweep: parses the `--set` items, loads every run's case (a case that does not load
