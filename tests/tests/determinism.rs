@@ -79,20 +79,18 @@ fn one_two_and_three_threads_give_identical_outputs() {
     }
 }
 
-/// A backend behind the `Stepper` trait (here the solver itself, boxed, counting its steps)
-/// drives the same run loop to the same bits as the built-in solver, and a restart through
-/// the trait takes up the checkpoint.
+/// A backend behind the `Stepper` trait (here the solver itself, wrapped and boxed) drives the
+/// same run loop to the same bits and the same output files as the built-in solver.
 #[test]
 fn a_stepper_behind_the_trait_gives_the_built_in_bits() {
     use sph_kernels::WendlandC2;
     use sph_physics::{BodyMotion, Particles, Solver, Stepper, StepperState};
     use sph_sim::{run_with_stepper, NoProgress};
 
-    /// Counts the steps it is asked for.
-    struct Counting(Solver<WendlandC2>, u64);
-    impl Stepper for Counting {
+    /// A backend the run loop knows only through the trait.
+    struct Wrapped(Solver<WendlandC2>);
+    impl Stepper for Wrapped {
         fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
-            self.1 += 1;
             self.0.step(motion)
         }
         fn particles(&self) -> &Particles {
@@ -129,10 +127,7 @@ fn a_stepper_behind_the_trait_gives_the_built_in_bits() {
         &case,
         &opts,
         |b| {
-            let s = Counting(
-                Solver::new(b.particles.clone(), b.params.clone(), b.limit),
-                0,
-            );
+            let s = Wrapped(Solver::new(b.particles.clone(), b.params.clone(), b.limit));
             Box::new(s) as Box<dyn Stepper + Send>
         },
         &mut |s| {
