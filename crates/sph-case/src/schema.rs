@@ -24,6 +24,9 @@ pub struct Case {
     /// Free text.
     #[serde(default)]
     pub description: String,
+    /// The numerical scheme; default `Paper2018`.
+    #[serde(default)]
+    pub scheme: Scheme,
     /// Gravity (gx, gz) in m/s²; default (0, −9.81).
     #[serde(default = "default_gravity")]
     pub gravity: (f64, f64),
@@ -36,6 +39,19 @@ pub struct Case {
     /// Output files and probes.
     #[serde(default)]
     pub output: Output,
+}
+
+/// The numerical scheme: which of the solver's corrections of the seed paper's model run.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+pub enum Scheme {
+    /// The seed paper's model exactly, with the options the case file states (its
+    /// reproduction: the validation snapshots of this scheme do not change).
+    #[default]
+    Paper2018,
+    /// δ⁺-SPH (Sun et al. 2017): the case's settings plus particle shifting once per step
+    /// (`sph-physics/src/sun2017.rs`) and, where the case sets no density diffusion, δ-SPH
+    /// with the hydrostatic correction of Fourtakas et al. (2019) at the case's δ.
+    DeltaPlusSph,
 }
 
 /// Time integration (predictor–corrector, eq. 22–24; variable Δt, model.md §2).
@@ -67,6 +83,7 @@ impl Case {
         Case {
             name: name.into(),
             description: String::new(),
+            scheme: Scheme::default(),
             gravity: default_gravity(),
             fluid,
             geometry,

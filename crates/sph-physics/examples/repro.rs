@@ -142,6 +142,8 @@ fn dam_break(ddt: DensityDiffusion, slip: bool, paddle: bool) -> Solver<Wendland
         density_diffusion: ddt,
         surface_tension: None,
         damping: vec![],
+        shifting: sph_physics::Shifting::Off,
+        tensile_control: false,
     };
     sph_physics::initial::set_hydrostatic_density(&mut ps, &params, 0.0);
     Solver::new(ps, params, limit(nx, nz))
@@ -190,6 +192,8 @@ fn two_phase(repulsive: bool) -> Solver<WendlandC2> {
         density_diffusion: DensityDiffusion::None,
         surface_tension: Some(0.5),
         damping: vec![],
+        shifting: sph_physics::Shifting::Off,
+        tensile_control: false,
     };
     sph_physics::initial::set_hydrostatic_density(&mut ps, &params, 0.0);
     Solver::new(ps, params, limit(nx, nz))

@@ -41,12 +41,14 @@ pub mod scheme;
 pub mod shepard;
 pub mod solver;
 pub mod stepper;
+pub mod sun2017;
+pub mod sun2018;
 pub mod tait;
 pub mod terms;
 
 pub use altomare2017::DampingZone;
 pub use body_motion::{BodyMotion, NoBodies};
-pub use params::{DensityDiffusion, Params, PhaseParams, ViscosityKind, WallModel};
+pub use params::{DensityDiffusion, Params, PhaseParams, Shifting, ViscosityKind, WallModel};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};
 pub use stepper::{Stepper, StepperState};

@@ -56,6 +56,16 @@ pub enum DensityDiffusion {
     },
 }
 
+/// Particle shifting once per step, a case option (through the case's scheme).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Shifting {
+    /// None (the paper's model).
+    #[default]
+    Off,
+    /// The δ⁺-SPH shifting of Sun et al. (2017) ([`crate::sun2017`]).
+    Sun2017,
+}
+
 /// Everything the force loop and the integrator need besides the particles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
@@ -84,6 +94,12 @@ pub struct Params {
     pub surface_tension: Option<f64>,
     /// Damping zones (sponge layers) acting on the fluid velocity; none by default.
     pub damping: Vec<crate::altomare2017::DampingZone>,
+    /// Particle shifting.
+    pub shifting: Shifting,
+    /// The tensile instability control of [`crate::sun2018`] in the pressure gradient. It reads
+    /// the free-surface flags the shifting sets: with shifting off, every particle counts as
+    /// interior.
+    pub tensile_control: bool,
 }
 
 impl Params {

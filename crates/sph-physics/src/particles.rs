@@ -17,6 +17,9 @@ pub enum Kind {
 pub mod flags {
     /// A boundary particle of a free-slip wall: no viscous term between it and fluid.
     pub const FREE_SLIP: u8 = 1;
+    /// A fluid particle in the free-surface band of the last particle shifting
+    /// ([`crate::sun2017`]); read by the tensile control ([`crate::sun2018`]).
+    pub const SURFACE: u8 = 2;
 }
 
 /// Body index of boundary particles that never move ([`Particles::body`]).

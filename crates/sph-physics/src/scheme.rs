@@ -4,7 +4,8 @@
 //! dispatch and no per-pair test of an option.
 //!
 //! Every scheme has, in this order (the floating-point order of the bracket of eq. 6):
-//! the CFL signal speed, continuity (5'), pressure gradient (6), interface term (8), one viscosity (artificial or
+//! the CFL signal speed, continuity (5'), pressure gradient (6) (or its tensile-controlled
+//! form, [`crate::sun2018`]), interface term (8), one viscosity (artificial or
 //! laminar (7)), one wall model (dynamic boundary particles or repulsive walls), and
 //! optionally a density diffusion; then, after the loop, surface tension if σ is set.
 
@@ -19,6 +20,7 @@ use crate::monaghan2005::LaminarViscosity;
 use crate::monaghan_kos1999::RepulsiveWalls;
 use crate::morris2000::MorrisSurfaceTension;
 use crate::params::{DensityDiffusion, Params, ViscosityKind, WallModel};
+use crate::sun2018::TensileControl;
 use crate::terms::{PairTerm, PostTerm};
 
 /// Something run with a case's scheme (the force evaluation; a test; a future backend).
@@ -31,10 +33,19 @@ pub trait SchemeUser {
 
 /// Assembles the scheme of `params` and runs `user` with it.
 pub fn with_scheme<U: SchemeUser>(params: &Params, user: U) -> U::Output {
+    if params.tensile_control {
+        viscosity(params, user, TensileControl)
+    } else {
+        viscosity(params, user, PressureGradient)
+    }
+}
+
+/// Adds the viscosity to the base terms with the pressure gradient `pressure`.
+fn viscosity<U: SchemeUser, G: PairTerm>(params: &Params, user: U, pressure: G) -> U::Output {
     let base = (
         SignalSpeed::new(params),
         Continuity,
-        PressureGradient,
+        pressure,
         InterfaceTerm::new(params),
     );
     match params.viscosity {

@@ -3,9 +3,10 @@
 
 use crate::forces::{compute_rates, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
-use crate::params::Params;
+use crate::params::{Params, Shifting};
 use crate::particles::{Kind, Particles};
 use crate::shepard::shepard_filter;
+use crate::sun2017::{shift_particles, ShiftWork};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::{Bounds, CellList};
@@ -33,6 +34,7 @@ pub struct Solver<K: Kernel> {
     cells: CellList,
     rates: Rates,
     work: Workspace,
+    shift: ShiftWork,
 }
 
 impl<K: Kernel> Solver<K> {
@@ -54,6 +56,7 @@ impl<K: Kernel> Solver<K> {
             cells,
             rates: Rates::default(),
             work: Workspace::default(),
+            shift: ShiftWork::default(),
         }
     }
 
@@ -85,6 +88,7 @@ impl<K: Kernel> Solver<K> {
         (self.particles.heap_bytes()
             + self.rates.heap_bytes()
             + self.work.heap_bytes()
+            + self.shift.heap_bytes()
             + self.cells.heap_bytes()) as f64
             / n as f64
     }
@@ -125,9 +129,26 @@ impl<K: Kernel> Solver<K> {
         );
     }
 
-    /// Advances one step; returns Δt.
+    /// Scratch of the last particle shifting ([`crate::sun2017`]), if the scheme shifts.
+    pub fn shift_work(&self) -> &ShiftWork {
+        &self.shift
+    }
+
+    /// Advances one step; returns Δt. With shifting, the particles are first shifted once on
+    /// the sorted state, with the last step's Δt, and sorted again.
     pub fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
         self.sort_with(false);
+        if self.params.shifting == Shifting::Sun2017 && self.last_dt > 0.0 {
+            shift_particles(
+                &self.kernel,
+                &self.params,
+                &mut self.particles,
+                &self.cells,
+                self.last_dt,
+                &mut self.shift,
+            );
+            self.sort_with(false);
+        }
         if self.params.shepard_interval > 0
             && self.steps > 0
             && self

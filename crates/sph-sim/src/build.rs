@@ -2,14 +2,14 @@
 
 use sph_boundaries::{fill_lattice, BodyLaw, Boom, RigidBodies, Shape, WallParticle, WallSet};
 use sph_case::{
-    paddle_law, BoomMotion, BoomSpec, BoundaryModel, Case, DensityDiffusionModel, Paddle,
+    paddle_law, BoomMotion, BoomSpec, BoundaryModel, Case, DensityDiffusionModel, Paddle, Scheme,
     ViscosityModel, WaveInfo,
 };
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
-    flags, DampingZone, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams, Tait,
-    ViscosityKind, WallModel, FIXED_BODY,
+    flags, DampingZone, DensityDiffusion, Kind, NewParticle, Params, Particles, PhaseParams,
+    Shifting, Tait, ViscosityKind, WallModel, FIXED_BODY,
 };
 
 /// A moving rigid body of a case (a paddle), body index = position in [`Built::bodies`] + 1.
@@ -217,7 +217,7 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
             let c = p.c0.unwrap_or(c0 * (rho_ref / p.rho0).sqrt());
             PhaseParams {
                 name: p.name.clone(),
-                eos: Tait::new(p.rho0, c, p.gamma, f.background_pressure),
+                eos: Tait::new(p.rho0, c, p.gamma, background_pressure(case)),
                 mu: p.mu,
             }
         })
@@ -245,6 +245,11 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
         shepard_interval: f.shepard_interval,
         surface_tension: f.surface_tension,
         density_diffusion: match f.density_diffusion.model {
+            DensityDiffusionModel::Off if case.scheme == Scheme::DeltaPlusSph => {
+                DensityDiffusion::Fourtakas {
+                    delta: f.density_diffusion.delta,
+                }
+            }
             DensityDiffusionModel::Off => DensityDiffusion::None,
             DensityDiffusionModel::MolteniColagrossi => DensityDiffusion::MolteniColagrossi {
                 delta: f.density_diffusion.delta,
@@ -263,6 +268,22 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
                 rate: d.rate,
             })
             .collect(),
+        shifting: match case.scheme {
+            Scheme::Paper2018 => Shifting::Off,
+            Scheme::DeltaPlusSph => Shifting::Sun2017,
+        },
+        tensile_control: case.scheme == Scheme::DeltaPlusSph,
+    }
+}
+
+/// The background pressure P_b of the equation of state (Pa): the case's under `Paper2018`;
+/// none under `DeltaPlusSph`, whose shifting and tensile control keep the particles ordered
+/// where pressures are negative, so that no absolute pressure enters the momentum equation
+/// (one rule for every case, closed box or free surface; docs/validation.md, "Schemes").
+fn background_pressure(case: &Case) -> f64 {
+    match case.scheme {
+        Scheme::Paper2018 => case.fluid.background_pressure,
+        Scheme::DeltaPlusSph => 0.0,
     }
 }
 

@@ -6,6 +6,7 @@ fn dam() -> Case {
     Case {
         name: "dam".into(),
         description: String::new(),
+        scheme: Scheme::Paper2018,
         gravity: (0.0, -9.81),
         fluid: Fluid {
             dx: 0.01,

@@ -40,6 +40,8 @@ pub(crate) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Para
         density_diffusion: DensityDiffusion::None,
         surface_tension: None,
         damping: vec![],
+        shifting: crate::Shifting::Off,
+        tensile_control: false,
     }
 }
 
