@@ -115,7 +115,8 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let (mae0, n0) = mae(&sim, &reference, 0.0);
     let (mae_fit, t0_fit, nfit) = fit_t0(&sim, &reference);
     let mut out = Outcome::new(report.summary.clone());
-    out.metric("surge_mae_fitted_t0", mae_fit, "a", 2, &MAE.targets(""));
+    out.metric("surge_mae_fitted_t0", mae_fit, "a", 2, &MAE.targets(""))
+        .against(0.0);
     out.metric(
         "fitted_t0",
         t0_fit,
@@ -123,7 +124,8 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         2,
         &format!("in [0, {T0_MAX}]; other codes ≈ 0.175"),
     );
-    out.metric("surge_mae_t0_zero", mae0, "a", 2, "reported");
+    out.metric("surge_mae_t0_zero", mae0, "a", 2, "reported")
+        .against(0.0);
     out.metric(
         "reference_points_used",
         nfit as f64,

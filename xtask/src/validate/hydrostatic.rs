@@ -119,7 +119,8 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         "%",
         2,
         &END_SPEED.limit(),
-    );
+    )
+    .against(0.0);
     out.check(
         format!(
             "max speed at the end below {} % of √(gd): {v_end_pct:.3} %",
@@ -160,7 +161,8 @@ fn pressure(ctx: &Ctx, m: &Measured, out: &mut Outcome) -> Result<()> {
                 "error {} at --full (ρgd = {p_ref:.0} Pa)",
                 PRESSURE.full.limit()
             ),
-        );
+        )
+        .against(0.0);
         out.check(
             format!(
                 "pressure at depth {d:.2} m {} of ρgd: {err:.2} %",
@@ -205,7 +207,8 @@ fn surface(ctx: &Ctx, m: &Measured, out: &mut Outcome) -> Result<()> {
         "",
         1,
         &SURFACE.limit(),
-    );
+    )
+    .against(0.0);
     out.check(
         format!(
             "free surface within {} dx of its initial level: max deviation {:.3} dx",
@@ -269,7 +272,8 @@ fn paper_h(ctx: &Ctx, out: &mut Outcome) -> Result<()> {
             "%",
             1,
             "reported: h = 0.92·√2·dx",
-        );
+        )
+        .against(0.0);
     }
     out.metric(
         "paper_h_max_speed_end_over_sqrt_gd",
@@ -277,7 +281,8 @@ fn paper_h(ctx: &Ctx, out: &mut Outcome) -> Result<()> {
         "%",
         2,
         "reported: h = 0.92·√2·dx",
-    );
+    )
+    .against(0.0);
     out.notes.push(format!(
         "At the paper's h = 0.92·√2·dx (h/dx = 1.301) the same case gives pressure errors {:.1} / {:.1} / {:.1} % and an end speed of {:.2} % of √(gd): the square lattice rearranges towards a hexagonal packing under compression, releasing kinetic energy the artificial viscosity damps only slowly, and the lattice gradient sum of Wendland C2 at that h/dx is 0.974 (pressure biased high by ≈ 2.6 %). The case file therefore uses h = 2dx (gradient sum 0.999), a documented choice, not a fit.",
         pe[0], pe[1], pe[2], pv

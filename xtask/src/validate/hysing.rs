@@ -17,6 +17,8 @@ const T_U_MAX: Bound = Bound::relative("t(u_max)", 0.924, 10.0);
 const C_MIN: Bound = Bound::relative("c_min", 0.9013, 2.0);
 /// The centre of mass at t = 3 (checked at the coarse resolution).
 const Y_END: Bound = Bound::relative("y_c(3)", 1.0817, 10.0);
+/// The time of the smallest circularity in the reference (reported, not checked).
+const T_C_MIN: f64 = 1.9;
 
 /// Time series of the bubble: time, circularity, centre of mass and rise velocity (of the run
 /// or of the reference).
@@ -82,26 +84,33 @@ fn metrics(f: &Figures, out: &mut Outcome) {
         "",
         4,
         &format!("{} at --full; the paper: 0.09", MAE_Y.limit()),
-    );
-    out.metric("mae_rise_velocity", f.mae_v, "", 4, "reported");
+    )
+    .against(0.0);
+    out.metric("mae_rise_velocity", f.mae_v, "", 4, "reported")
+        .against(0.0);
     let at_full = |b: &Bound| format!("{} at --full", b.plus_minus());
-    out.metric("u_max", f.umax, "", 4, &at_full(&U_MAX));
-    out.metric("t_u_max", f.t_umax, "", 3, &at_full(&T_U_MAX));
-    out.metric("c_min", f.cmin, "", 4, &at_full(&C_MIN));
+    out.metric("u_max", f.umax, "", 4, &at_full(&U_MAX))
+        .against(U_MAX.target);
+    out.metric("t_u_max", f.t_umax, "", 3, &at_full(&T_U_MAX))
+        .against(T_U_MAX.target);
+    out.metric("c_min", f.cmin, "", 4, &at_full(&C_MIN))
+        .against(C_MIN.target);
     out.metric(
         "t_c_min",
         f.t_cmin,
         "",
         3,
-        "reported (1.9 in the reference)",
-    );
+        &format!("reported ({T_C_MIN} in the reference)"),
+    )
+    .against(T_C_MIN);
     out.metric(
         "y_c_at_3",
         f.y_end,
         "",
         4,
         &format!("{} (CI coarse: ± {} %)", Y_END.target, Y_END.tolerance),
-    );
+    )
+    .against(Y_END.target);
 }
 
 /// The checks of this resolution: the reference's figures at --full, the end of the rise

@@ -93,21 +93,24 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let err = 100.0 * (dp / target - 1.0);
     let mut out = Outcome::new(summary);
     let bound = JUMP.at(ctx.full);
-    out.metric("pressure_jump", dp, "Pa", 2, &format!("σ/R = {target}"));
+    out.metric("pressure_jump", dp, "Pa", 2, &format!("σ/R = {target}"))
+        .against(target);
     out.metric(
         "pressure_jump_error",
         err,
         "%",
         1,
         &JUMP.targets("R/dx ≥ 20"),
-    );
+    )
+    .against(0.0);
     out.metric(
         "max_spurious_speed",
         vmax,
         "m/s",
         4,
         "reported (last quarter)",
-    );
+    )
+    .against(0.0);
     out.check(
         format!(
             "pressure jump {} of σ/R: {dp:.3} ({err:+.1} %)",
@@ -166,8 +169,10 @@ fn water_oil(ctx: &Ctx, target: f64, out: &mut Outcome) -> Result<Series2> {
         "Pa",
         2,
         &format!("reported: ρ 1000/800, σ/R = {target}"),
-    );
-    out.metric("water_oil_max_spurious_speed", vmax2, "m/s", 4, "reported");
+    )
+    .against(target);
+    out.metric("water_oil_max_spurious_speed", vmax2, "m/s", 4, "reported")
+        .against(0.0);
     out.notes.push(format!(
         "Water/oil variant: ρ0 = 1000 outside, 800 in the drop, c0 = 10√(σ/(ρ_w R)) = {c0:.4} m/s (so ρ0c0² and P_b are unchanged), μ = 0.05 in both: jump {dp2:.3} Pa ({:+.1} %), largest speed {vmax2:.2e} m/s.",
         100.0 * (dp2 / target - 1.0)

@@ -56,7 +56,8 @@ fn case_figures(r: &StudyRow, out: &mut Outcome) {
             "the paper: {} % at t = {T_PAPER} s ({} of its 419 oil particles)",
             c.paper_percent, c.paper_count
         ),
-    );
+    )
+    .against(c.paper_percent);
     out.metric(
         &format!("{short}_passed_count"),
         a.count,

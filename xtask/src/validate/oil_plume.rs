@@ -63,15 +63,18 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         "m/s",
         3,
         &format!("U = ½√(g′R) = {u:.3} m/s"),
-    );
-    out.metric("rise_speed_error", err, "%", 1, &RISE_SPEED.targets(""));
+    )
+    .against(u);
+    out.metric("rise_speed_error", err, "%", 1, &RISE_SPEED.targets(""))
+        .against(0.0);
     out.metric(
         "mae_after_fit",
         mae / R,
         "R",
         3,
         &format!("{} at --full; the paper: 0.1434", MAE.limit()),
-    );
+    )
+    .against(0.0);
     out.metric(
         "window_samples",
         n,

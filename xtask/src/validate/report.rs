@@ -20,6 +20,10 @@ pub struct Metric {
     pub decimals: usize,
     /// The target or reference, as text for the report.
     pub target: String,
+    /// The published or theoretical value the metric converges to, where there is one (0 for
+    /// a metric that is itself an error): `cargo xtask converge` measures its error against
+    /// it. Not part of the report or the snapshot.
+    pub reference: Option<f64>,
 }
 
 impl Metric {
@@ -31,7 +35,14 @@ impl Metric {
             unit,
             decimals,
             target: target.to_string(),
+            reference: None,
         }
+    }
+
+    /// Sets the numeric reference ([`Metric::reference`]).
+    pub fn against(&mut self, reference: f64) -> &mut Self {
+        self.reference = Some(reference);
+        self
     }
 }
 
@@ -94,7 +105,7 @@ impl Outcome {
         }
     }
 
-    /// Adds a metric.
+    /// Adds a metric; give it a numeric reference with [`Metric::against`] on the result.
     pub fn metric(
         &mut self,
         name: &str,
@@ -102,9 +113,10 @@ impl Outcome {
         unit: &'static str,
         decimals: usize,
         target: &str,
-    ) {
+    ) -> &mut Metric {
         self.metrics
             .push(Metric::new(name, value, unit, decimals, target));
+        self.metrics.last_mut().expect("just pushed")
     }
 
     /// Adds a check.
@@ -306,4 +318,22 @@ pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
     write_atomic_string(ctx.dir.join("report.md"), &r)?;
     print_summary(name, res, out, snapshot);
     Ok(snapshot != Snapshot::Changed && out.checks.iter().all(|c| c.passed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_reference_changes_neither_the_snapshot_nor_the_target() {
+        let mut with = Outcome::default();
+        with.metric("jump", 4.1357, "Pa", 2, "σ/R = 4").against(4.0);
+        let mut without = Outcome::default();
+        without.metric("jump", 4.1357, "Pa", 2, "σ/R = 4");
+        assert_eq!(snapshot_text(&with), snapshot_text(&without));
+        assert_eq!(snapshot_text(&with), "jump = 4.14 Pa\n");
+        assert_eq!(with.metrics[0].reference, Some(4.0));
+        assert_eq!(without.metrics[0].reference, None);
+        assert_eq!(with.metrics[0].target, without.metrics[0].target);
+    }
 }

@@ -40,7 +40,8 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         "",
         3,
         &CIRCULARITY.targets("side/dx ≥ 40"),
-    );
+    )
+    .against(1.0);
     out.metric(
         "contour_area_max_deviation",
         dev,
@@ -51,7 +52,8 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             AREA_DEVIATION.full.limit(),
             AREA_DEVIATION.coarse.short()
         ),
-    );
+    )
+    .against(0.0);
     out.check(
         format!(
             "circularity at t = {} s {}: {c_end:.4}",

@@ -130,8 +130,10 @@ impl Beach {
                 TOE_HEIGHT.full.short(),
                 TOE_HEIGHT.coarse.short()
             ),
-        );
-        out.metric("toe_height_error", err, "%", 0, "reported");
+        )
+        .against(height);
+        out.metric("toe_height_error", err, "%", 0, "reported")
+            .against(0.0);
         out.check(
             format!("toe (x = {toe} m): H = {:.4} m, {err:+.1} % of {height} m over t ∈ [{ta:.2}, {tb:.2}] s ({} waves, {}), {}", st.height, st.waves, TOE_WAVES.limit(), bound.limit()),
             bound.check(err) && TOE_WAVES.check(st.waves as f64) && tb <= end,

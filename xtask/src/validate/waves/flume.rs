@@ -109,8 +109,10 @@ impl Flume {
                     FLUME_HEIGHT.full.short(),
                     FLUME_HEIGHT.coarse.short()
                 ),
-            );
-            out.metric(&format!("{n}_height_error"), err, "%", 1, "reported");
+            )
+            .against(h_target);
+            out.metric(&format!("{n}_height_error"), err, "%", 1, "reported")
+                .against(0.0);
             out.check(
                 format!("{n} (x = {xg:.3} m): H = {:.4} m, {err:+.1} % of {h_target} m over t ∈ [{ta:.2}, {tb:.2}] s ({} waves, {}), {}", st.height, st.waves, FLUME_WAVES.limit(), bound.limit()),
                 bound.check(err) && FLUME_WAVES.check(st.waves as f64),
