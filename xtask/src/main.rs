@@ -1,9 +1,12 @@
 //! Project tasks: `cargo xtask validate [CASE…] [--full]` runs the validation cases against their
-//! references; `cargo xtask bench` measures throughput (docs/performance.md).
+//! references; `cargo xtask converge CASE` runs one at several resolutions and measures the
+//! order of convergence of its metrics (docs/validation.md); `cargo xtask bench` measures
+//! throughput (docs/performance.md).
 
 #![forbid(unsafe_code)]
 
 mod bench;
+mod converge;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -42,6 +45,34 @@ enum Command {
         /// List the cases and exit.
         #[arg(long)]
         list: bool,
+    },
+    /// Convergence study of one validation case: runs it at dx_k = dx_0 / R^k, k = 0 … N − 1,
+    /// into `target/validation/converge/<case>/dx-<dx>/` (a level already stored there is not
+    /// run again), and writes every metric's error, the observed orders of convergence and a
+    /// log–log plot to `convergence.md` and `convergence.png` there. Checks nothing.
+    Converge {
+        /// The validation case (`cargo xtask validate --list`).
+        case: String,
+        /// Number of resolutions.
+        #[arg(long, default_value_t = 3)]
+        levels: usize,
+        /// Ratio of successive spacings: a number > 1, or sqrt2.
+        #[arg(long, default_value = "2", value_parser = converge::parse_ratio)]
+        ratio: f64,
+        /// The coarsest level's spacing: the coarse CI spacing or the case file's (the
+        /// runner's coarse or --full choices, at every level).
+        #[arg(long, value_enum, default_value_t = converge::Base::Coarse)]
+        from: converge::Base,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a case field by its dotted name at every level, after the spacing, as
+        /// `validate --set` (repeatable; not fluid.dx).
+        #[arg(long = "set", value_name = "FIELD=VALUE")]
+        sets: Vec<String>,
+        /// Run every level again, also those already stored.
+        #[arg(long)]
+        fresh: bool,
     },
     /// Throughput benchmark on cases/bench-dambreak.ron.
     Bench {
@@ -87,6 +118,23 @@ fn main() -> ExitCode {
                 reuse,
             })
         }
+        Command::Converge {
+            case,
+            levels,
+            ratio,
+            from,
+            threads,
+            sets,
+            fresh,
+        } => converge::run(&converge::Request {
+            case,
+            levels,
+            ratio,
+            from,
+            threads,
+            sets,
+            fresh,
+        }),
         Command::Bench { dx, threads, end } => bench::run(&dx, &threads, end),
     };
     match result {
