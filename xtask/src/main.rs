@@ -45,6 +45,11 @@ enum Command {
         /// List the cases and exit.
         #[arg(long)]
         list: bool,
+        /// Run every case with this scheme (`Paper2018` or `DeltaPlusSph`; default: the case
+        /// file's). A scheme other than the paper's has its own snapshots
+        /// (`<case>-coarse-deltaplussph.snap`) and report folder.
+        #[arg(long, value_parser = parse_scheme)]
+        scheme: Option<sph_case::Scheme>,
     },
     /// Convergence study of one validation case: runs it at dx_k = dx_0 / R^k, k = 0 … N − 1,
     /// into `target/validation/converge/<case>/dx-<dx>/` (a level already stored there is not
@@ -88,6 +93,11 @@ enum Command {
     },
 }
 
+/// A scheme's name as in a case file.
+fn parse_scheme(s: &str) -> Result<sph_case::Scheme, String> {
+    ron::from_str(s).map_err(|_| format!("unknown scheme `{s}`: Paper2018 or DeltaPlusSph"))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -98,6 +108,7 @@ fn main() -> ExitCode {
             sets,
             reuse,
             list,
+            scheme,
         } => {
             if list {
                 for c in validate::CASES {
@@ -116,6 +127,7 @@ fn main() -> ExitCode {
                 threads,
                 sets,
                 reuse,
+                scheme,
             })
         }
         Command::Converge {

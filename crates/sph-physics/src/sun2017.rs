@@ -69,6 +69,7 @@ pub struct Gathered {
 /// Scratch of the shifting, reused from step to step.
 #[derive(Clone, Debug, Default)]
 pub struct ShiftWork {
+    vol: Vec<f64>,
     gathered: Vec<Gathered>,
     shift: Vec<(f64, f64)>,
     surface: Vec<bool>,
@@ -77,7 +78,8 @@ pub struct ShiftWork {
 impl ShiftWork {
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        self.gathered.capacity() * std::mem::size_of::<Gathered>()
+        8 * self.vol.capacity()
+            + self.gathered.capacity() * std::mem::size_of::<Gathered>()
             + self.shift.capacity() * std::mem::size_of::<(f64, f64)>()
             + self.surface.capacity()
     }
@@ -132,10 +134,11 @@ fn tangential(v: (f64, f64), n: (f64, f64)) -> (f64, f64) {
 }
 
 /// The first sweep for fluid particle i: the raw shift with coefficient `k`, the normals and λ.
-/// `w_dx` = W(Δx).
+/// `w_dx` = W(Δx), `vol` the particles' volumes m/ρ.
 fn gather<K: Kernel>(
     kernel: &K,
     ps: &Particles,
+    vol: &[f64],
     cells: &CellList,
     i: usize,
     k: f64,
@@ -151,7 +154,7 @@ fn gather<K: Kernel>(
         }
         let r = r2.sqrt();
         let f = kernel.grad_factor_within(r);
-        let v = ps.mass[j] / ps.rho[j];
+        let v = vol[j];
         // ∇_i W_ij V_j = f r_ij V_j
         let (ax, az) = (f * dx * v, f * dz * v);
         let ratio = kernel.w(r) / w_dx;
@@ -226,6 +229,13 @@ pub fn shift_particles<K: Kernel>(
     let w_dx = kernel.w(params.dx);
     let n = ps.len();
     let ro = &*ps;
+    work.vol.resize(n, 0.0);
+    work.vol
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(4096)
+        .for_each(|(i, v)| *v = ro.mass[i] / ro.rho[i]);
+    let vol = &work.vol;
     work.gathered.resize(n, Gathered::default());
     work.gathered
         .par_iter_mut()
@@ -233,7 +243,7 @@ pub fn shift_particles<K: Kernel>(
         .with_min_len(256)
         .for_each(|(i, g)| {
             *g = if ro.kind[i] == Kind::Fluid {
-                gather(kernel, ro, cells, i, k, w_dx)
+                gather(kernel, ro, vol, cells, i, k, w_dx)
             } else {
                 Gathered {
                     lambda: 1.0,

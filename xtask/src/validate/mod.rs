@@ -20,7 +20,7 @@ pub use bound::{Bound, ByResolution};
 pub use report::{Outcome, Plot};
 
 use anyhow::{Context, Result};
-use sph_case::{apply_overrides, load_case, Case};
+use sph_case::{apply_overrides, load_case, Case, Scheme};
 use sph_sim::{run as run_case, RunOptions, RunReport, Sample};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -269,6 +269,9 @@ pub struct Request {
     pub sets: Vec<String>,
     /// The output folder of a finished run to analyse instead of running (one reusable case).
     pub reuse: Option<PathBuf>,
+    /// The scheme to run each case with (default: the case file's); a scheme other than
+    /// `Paper2018` has its own snapshots and its own folder `target/validation/<case>-<scheme>/`.
+    pub scheme: Option<Scheme>,
 }
 
 /// Refuses a request that names an unknown case, or `--reuse` without exactly one reusable
@@ -315,14 +318,22 @@ fn selected(vc: &ValidationCase, names: &[String]) -> bool {
 /// Runs one case and writes its report; returns whether it passed and its summary line.
 fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, String)> {
     let full = req.full;
-    let dir = root.join("target").join("validation").join(vc.name);
+    let mut case = with_sets(&load(vc.file, full, vc.coarsen)?, &req.sets)?;
+    if let Some(scheme) = req.scheme {
+        case.scheme = scheme;
+    }
+    let folder = match case.scheme {
+        Scheme::Paper2018 => vc.name.to_string(),
+        other => format!("{}-{}", vc.name, format!("{other:?}").to_lowercase()),
+    };
+    let dir = root.join("target").join("validation").join(folder);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let case = with_sets(&load(vc.file, full, vc.coarsen)?, &req.sets)?;
     eprintln!(
-        "validate {} ({}, dx = {} m)",
+        "validate {} ({}, dx = {} m, scheme {:?})",
         vc.name,
         if full { "full" } else { "coarse" },
-        case.fluid.dx
+        case.fluid.dx,
+        case.scheme
     );
     let t0 = Instant::now();
     let ctx = Ctx {
@@ -359,6 +370,18 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
     Ok((ok, line))
 }
 
+/// The cases that `cargo xtask validate` with no case named and no `--scheme` (what CI runs)
+/// also runs with the `DeltaPlusSph` scheme, after the whole set with the case files' scheme:
+/// the two schemes side by side at a CI cost of a few minutes. `--scheme DeltaPlusSph` runs
+/// every case with it.
+pub const BOTH_SCHEMES: &[&str] = &[
+    "hydrostatic",
+    "dam-break",
+    "laplace-droplet",
+    "square-droplet",
+    "hysing-bubble",
+];
+
 /// Runs the requested cases. Returns whether every check passed.
 pub fn run(req: &Request) -> Result<bool> {
     check_request(req)?;
@@ -370,6 +393,17 @@ pub fn run(req: &Request) -> Result<bool> {
         all_ok &= ok;
         lines.push(line);
     }
+    if req.names.is_empty() && req.scheme.is_none() {
+        let second = Request {
+            scheme: Some(Scheme::DeltaPlusSph),
+            ..req.clone()
+        };
+        for vc in CASES.iter().filter(|vc| BOTH_SCHEMES.contains(&vc.name)) {
+            let (ok, line) = run_one(vc, &second, &root)?;
+            all_ok &= ok;
+            lines.push(format!("{line}  [DeltaPlusSph]"));
+        }
+    }
     println!();
     for l in &lines {
         println!("{l}");
@@ -380,6 +414,14 @@ pub fn run(req: &Request) -> Result<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cases_run_with_both_schemes_exist_and_run_by_default() {
+        for name in BOTH_SCHEMES {
+            let vc = CASES.iter().find(|c| c.name == *name);
+            assert!(vc.is_some_and(|c| c.default), "{name}");
+        }
+    }
 
     #[test]
     fn reuse_needs_one_single_run_case() {

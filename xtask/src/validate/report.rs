@@ -2,6 +2,7 @@
 
 use super::Ctx;
 use anyhow::Result;
+use sph_case::Scheme;
 use sph_cli::plot::{line_plot, Series};
 use sph_sim::output::atomic::write_atomic_string;
 use sph_sim::output::summary::Summary;
@@ -300,9 +301,19 @@ fn print_summary(name: &str, res: &str, out: &Outcome, snapshot: Snapshot) {
     }
 }
 
+/// "coarse" or "full", with the scheme's name appended for a scheme other than the paper's
+/// (`coarse-deltaplussph`): it names the snapshot, so each scheme has its own.
+pub fn resolution_tag(ctx: &Ctx) -> String {
+    let res = if ctx.full { "full" } else { "coarse" };
+    match ctx.case.scheme {
+        Scheme::Paper2018 => res.to_string(),
+        other => format!("{res}-{}", format!("{other:?}").to_lowercase()),
+    }
+}
+
 /// Writes the report, compares the snapshot, and returns whether every check passed.
 pub fn finish(name: &str, ctx: &Ctx, out: &Outcome, wall: f64) -> Result<bool> {
-    let res = if ctx.full { "full" } else { "coarse" };
+    let res = &resolution_tag(ctx);
     // a case changed by --set is not the case its snapshot holds
     let snapshot = if !ctx.sets.is_empty() {
         Snapshot::NotCompared
