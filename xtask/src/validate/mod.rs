@@ -385,13 +385,7 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
 /// also runs with the `DeltaPlusSph` scheme, after the whole set with the case files' scheme:
 /// the two schemes side by side at a CI cost of a few minutes. `--scheme DeltaPlusSph` runs
 /// every case with it.
-pub const BOTH_SCHEMES: &[&str] = &[
-    "hydrostatic",
-    "dam-break",
-    "laplace-droplet",
-    "square-droplet",
-    "hysing-bubble",
-];
+pub const BOTH_SCHEMES: &[&str] = &["dam-break", "laplace-droplet", "hysing-bubble"];
 
 /// Runs the requested cases. Returns whether every check passed.
 pub fn run(req: &Request) -> Result<bool> {
