@@ -13,7 +13,7 @@
 //!
 //! the sum over all neighbours (both phases and the wall particles, so that a wall gives full
 //! support), R = 0.2, n = 4, Δt the last step's and CFL·Ma = U Δt / h as the paper writes it,
-//! with U the largest fluid speed ([`reference_speed`]). The shift only moves particles: no quantity is
+//! with U the largest fluid speed ([`max_fluid_speed`]). The shift only moves particles: no quantity is
 //! re-interpolated, as in the paper (the displacement is a small fraction of Δx per step).
 //!
 //! **Free surface** (Marrone et al. 2010): λ_i is the smallest eigenvalue of
@@ -103,11 +103,6 @@ pub fn max_fluid_speed(ps: &Particles) -> f64 {
         .filter(|&i| ps.kind[i] == Kind::Fluid)
         .map(|i| (ps.vx[i] * ps.vx[i] + ps.vz[i] * ps.vz[i]).sqrt())
         .reduce(|| 0.0, f64::max)
-}
-
-/// U of CFL·Ma = U Δt / h (m/s): the largest fluid speed, as in the paper.
-pub fn reference_speed(_params: &Params, ps: &Particles) -> f64 {
-    max_fluid_speed(ps)
 }
 
 /// The smallest eigenvalue of the symmetric 2 × 2 matrix [[a, b], [b, c]].
@@ -224,7 +219,7 @@ pub fn shift_particles<K: Kernel>(
     dt: f64,
     work: &mut ShiftWork,
 ) {
-    let k = 4.0 * params.h * reference_speed(params, ps) * dt;
+    let k = 4.0 * params.h * max_fluid_speed(ps) * dt;
     let support = kernel.support_radius();
     let w_dx = kernel.w(params.dx);
     let n = ps.len();

@@ -333,10 +333,7 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
     if let Some(scheme) = req.scheme {
         case.scheme = scheme;
     }
-    let folder = match case.scheme {
-        Scheme::Paper2018 => vc.name.to_string(),
-        other => format!("{}-{}", vc.name, format!("{other:?}").to_lowercase()),
-    };
+    let folder = format!("{}{}", vc.name, report::scheme_suffix(case.scheme));
     let dir = root.join("target").join("validation").join(folder);
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     eprintln!(

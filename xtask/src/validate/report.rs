@@ -305,9 +305,15 @@ fn print_summary(name: &str, res: &str, out: &Outcome, snapshot: Snapshot) {
 /// (`coarse-deltaplussph`): it names the snapshot, so each scheme has its own.
 pub fn resolution_tag(ctx: &Ctx) -> String {
     let res = if ctx.full { "full" } else { "coarse" };
-    match ctx.case.scheme {
-        Scheme::Paper2018 => res.to_string(),
-        other => format!("{res}-{}", format!("{other:?}").to_lowercase()),
+    format!("{res}{}", scheme_suffix(ctx.case.scheme))
+}
+
+/// "" for `Paper2018`, else "-" and the scheme's name in lower case (`-deltaplussph`): what
+/// a scheme other than the paper's appends to its snapshots' and report folder's names.
+pub fn scheme_suffix(scheme: Scheme) -> String {
+    match scheme {
+        Scheme::Paper2018 => String::new(),
+        other => format!("-{}", format!("{other:?}").to_lowercase()),
     }
 }
 
