@@ -83,10 +83,10 @@ impl Outline {
     }
 
     /// The body's boundary particles: the wall lattice of its outline, `layers` deep,
-    /// inside it.
+    /// inside it, none nearer than Δx/2 to the outline ([`WallSet::particles_clear`]).
     pub fn particles(&self, dx: f64, layers: u32) -> Vec<WallParticle> {
         WallSet::new(vec![self.wall_line()])
-            .particles(dx, layers)
+            .particles_clear(dx, layers)
             .into_iter()
             .filter(|p| self.contains(p.pos.x, p.pos.y))
             .collect()
@@ -253,5 +253,39 @@ mod tests {
         assert!(ps.iter().all(|p| r.contains(p.pos.x, p.pos.y)));
         // three layers of a 20 x 10 lattice: all but the 14 x 4 core
         assert_eq!(ps.len(), 20 * 10 - 14 * 4);
+    }
+
+    #[test]
+    fn particles_of_a_rounded_outline_stand_half_a_spacing_inside_it() {
+        // a 0.4 x 0.25 section with bilges of radius 0.05 in six segments each, far shorter
+        // than dx: the rows along each one must not claim places on the outline
+        let (r, n) = (0.05, 6);
+        let arc = |cx: f64, cz: f64, a0: f64| {
+            (0..=n).map(move |k| {
+                let a = a0 + 0.5 * std::f64::consts::PI * k as f64 / n as f64;
+                (cx + r * a.cos(), cz + r * a.sin())
+            })
+        };
+        let pi = std::f64::consts::PI;
+        let mut pts: Vec<(f64, f64)> = arc(r, r, pi).collect();
+        pts.extend(arc(0.4 - r, r, 1.5 * pi));
+        pts.extend([(0.4, 0.25), (0.0, 0.25)]);
+        let o = Outline::new(&pts);
+        let walls = WallSet::new(vec![o.wall_line()]);
+        let dx = 0.04;
+        let ps = o.particles(dx, 3);
+        assert!(!ps.is_empty());
+        for p in &ps {
+            let d = walls.query(p.pos).unwrap().distance;
+            assert!(
+                d >= 0.5 * dx * (1.0 - 1e-6),
+                "{:?} is {d} from the outline",
+                p.pos
+            );
+            assert!(o.contains(p.pos.x, p.pos.y));
+        }
+        // the bottom row is the first layer, Δx/2 above the keel
+        let low = ps.iter().map(|p| p.pos.y).fold(f64::INFINITY, f64::min);
+        assert!((low - 0.5 * dx).abs() < 1e-9, "{low}");
     }
 }

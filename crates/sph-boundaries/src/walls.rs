@@ -144,6 +144,22 @@ impl WallSet {
     /// Boundary particles for all walls, `layers` rows deep at spacing `dx`, in a fixed
     /// (deterministic) order.
     pub fn particles(&self, dx: f64, layers: u32) -> Vec<WallParticle> {
+        self.lattice(dx, layers, 0.0)
+    }
+
+    /// As [`WallSet::particles`], but no particle lies nearer than Δx/2 to any wall line, so
+    /// that the first layer stands Δx/2 behind the surface everywhere. On straight walls
+    /// meeting at right angles this is the same set; where an outline is made of segments
+    /// shorter than Δx (a rounded bilge), the rows that [`WallSet::particles`] extends past
+    /// each short segment's ends would otherwise claim places on the outline itself, and the
+    /// body would stand Δx/2 proud of its outline there (`geometry.bodies` use this).
+    pub fn particles_clear(&self, dx: f64, layers: u32) -> Vec<WallParticle> {
+        self.lattice(dx, layers, 0.5 * dx * (1.0 - 1e-6))
+    }
+
+    /// The layered lattice of [`WallSet::particles`], keeping only candidates at least
+    /// `clear` from every wall line.
+    fn lattice(&self, dx: f64, layers: u32, clear: f64) -> Vec<WallParticle> {
         let depth = layers as f64 * dx;
         let mut kept: Vec<WallParticle> = Vec::new();
         let cell = 0.5 * dx;
@@ -171,7 +187,7 @@ impl WallSet {
                     let along = (k as f64 + 0.5) * ds;
                     let p = s.a + s.t * along - s.n * off;
                     let Some(q) = self.query(p) else { continue };
-                    if q.fluid_side || q.distance > depth + 1e-9 * dx {
+                    if q.fluid_side || q.distance > depth + 1e-9 * dx || q.distance < clear {
                         continue;
                     }
                     let (cx, cz) = key(&p);
