@@ -6,6 +6,7 @@
 mod bound;
 mod dam_break;
 mod floating;
+mod floating_decay;
 mod hydrostatic;
 mod hysing;
 mod laplace;
@@ -96,6 +97,15 @@ pub const CASES: &[ValidationCase] = &[
         default: true,
         reusable: true,
         run: floating::run_case,
+    },
+    ValidationCase {
+        name: "floating-decay",
+        file: "floating-decay",
+        description: "Sundsdal et al. (2025) section: heave and roll decay periods",
+        coarsen: 4.0,
+        default: true,
+        reusable: true,
+        run: floating_decay::run_case,
     },
     ValidationCase {
         name: "oil-plume-0.8",
