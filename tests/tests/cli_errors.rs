@@ -546,3 +546,42 @@ fn a_collapsing_time_step_exits_3_naming_the_fastest_particle() {
     assert!(!diag.to_lowercase().contains("nan"), "{diag}");
     assert!(!out_dir.join("summary.json").exists());
 }
+
+#[test]
+fn study_and_sweep_refuse_a_run_beyond_the_size_limits_before_building_it() {
+    let dir = Scratch::new("cli-large-study");
+    let cases = case_path("");
+    let t0 = std::time::Instant::now();
+    // dx = 1e-4 m gives 5e9 particles: beyond even the hard limit
+    let study = sph([
+        "study".as_ref(),
+        "--dx".as_ref(),
+        "1e-4".as_ref(),
+        "--cases".as_ref(),
+        "oil-beach-no-boom".as_ref(),
+        "--cases-dir".as_ref(),
+        cases.as_os_str(),
+        "--no-vtu".as_ref(),
+        "--out".as_ref(),
+        dir.join("study").as_os_str(),
+    ]);
+    // dx = 1e-5 m needs about 50 GB: beyond this machine's limit
+    let sweep = sph([
+        "sweep".as_ref(),
+        case_path("dam-break.ron").as_os_str(),
+        "--set".as_ref(),
+        "fluid.dx=1e-5,2e-5".as_ref(),
+        "--no-vtu".as_ref(),
+        "--out".as_ref(),
+        dir.join("sweep").as_os_str(),
+    ]);
+    for (what, out) in [("study", &study), ("sweep", &sweep)] {
+        assert_eq!(out.status.code(), Some(2), "{what}: {}", describe(out));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("fluid.dx"), "{what}: {err}");
+        assert!(err.contains("particles"), "{what}: {err}");
+    }
+    assert!(!dir.join("study").join("oil-beach-no-boom").exists());
+    // refused from the estimate alone: nothing was allocated or run
+    assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
+}

@@ -116,6 +116,10 @@ enum Command {
         /// Do not write VTU particle files.
         #[arg(long)]
         no_vtu: bool,
+        /// Run points beyond the size limits (as `sph run --allow-large`); otherwise such a
+        /// point is refused before anything is built, as an invalid run.
+        #[arg(long)]
+        allow_large: bool,
     },
 }
 
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
             jobs,
             threads,
             no_vtu,
+            allow_large,
         } => sweep_command(SweepOptions {
             case,
             sets,
@@ -136,6 +141,7 @@ fn main() -> ExitCode {
             jobs,
             threads,
             write_vtu: !no_vtu,
+            limits: limits(allow_large),
         }),
         Command::Render {
             outdir,
@@ -171,7 +177,11 @@ fn main() -> ExitCode {
             Ok(false) => ExitCode::FAILURE,
             Err(e) => {
                 eprintln!("error: {e:#}");
-                ExitCode::FAILURE
+                if e.downcast_ref::<study::command::Refused>().is_some() {
+                    ExitCode::from(status::BAD_INPUT)
+                } else {
+                    ExitCode::FAILURE
+                }
             }
         },
         Command::Run {

@@ -1,7 +1,10 @@
 //! `sph study`: its arguments and what it prints.
 
-use super::{read_study_case, run_study, table, write_outputs, StudyOptions, CASES};
+use super::{
+    load_study_case, read_study_case, run_study, table, write_outputs, StudyOptions, CASES,
+};
 use anyhow::{anyhow, Result};
+use sph_case::Limits;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -39,7 +42,24 @@ pub struct Args {
     /// when it holds them, else the copies built into `sph`).
     #[arg(long, value_name = "DIR")]
     pub cases_dir: Option<PathBuf>,
+    /// Run cases beyond the size limits (as `sph run --allow-large`), which are otherwise
+    /// refused before any run starts.
+    #[arg(long)]
+    pub allow_large: bool,
 }
+
+/// Bad input to `sph study` (an unknown case, a case its options make invalid or too large):
+/// `sph` exits with status 2.
+#[derive(Debug)]
+pub struct Refused(pub String);
+
+impl std::fmt::Display for Refused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Refused {}
 
 /// `sph study`: runs, writes, prints; whether every run succeeded.
 pub fn main(a: Args) -> Result<bool> {
@@ -61,10 +81,10 @@ pub fn main(a: Args) -> Result<bool> {
             .iter()
             .map(|n| {
                 CASES.iter().position(|c| c.name == n).ok_or_else(|| {
-                    anyhow!(
+                    anyhow!(Refused(format!(
                         "unknown study case `{n}`; known: {}",
                         CASES.iter().map(|c| c.name).collect::<Vec<_>>().join(", ")
-                    )
+                    )))
                 })
             })
             .collect::<Result<_>>()?
@@ -82,6 +102,18 @@ pub fn main(a: Args) -> Result<bool> {
             .join("boom-study")
             .join(format!("dx{dx}"))
     });
+    let limits = if a.allow_large {
+        Limits::lifted()
+    } else {
+        Limits::for_this_machine()
+    };
+    // every run's case is checked before any starts: a refused one stops the study at once
+    for &k in &cases {
+        for &s in &shifts {
+            load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &limits)
+                .map_err(|e| anyhow!(Refused(format!("{e:#}"))))?;
+        }
+    }
     let opts = StudyOptions {
         dx,
         end: a.end,
@@ -93,6 +125,7 @@ pub fn main(a: Args) -> Result<bool> {
         out: out.clone(),
         vtu: !a.no_vtu,
         render: !a.no_vtu,
+        limits,
     };
     eprintln!(
         "boom study: {n_runs} runs at dx = {dx} m, {} at once, into {}",

@@ -7,12 +7,14 @@
 
 use crate::plot::oil_plots;
 use anyhow::{anyhow, bail, Context, Result};
-use sph_case::{apply_overrides, load_case, parse_case_str, Block, Case};
+use sph_case::{
+    apply_overrides, load_case, parse_case_str, validate, Block, Case, Estimate, Limits,
+};
 use sph_sim::{run, GateSeries, RunOptions, RunReport};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-mod command;
+pub mod command;
 mod table;
 
 pub use command::{main, Args};
@@ -115,6 +117,8 @@ pub struct StudyOptions {
     pub vtu: bool,
     /// Draw PNG snapshots and an animated GIF of each run.
     pub render: bool,
+    /// The size limits every run's case must keep (`--allow-large` lifts them).
+    pub limits: Limits,
 }
 
 /// What one run of the study gave.
@@ -161,13 +165,15 @@ pub struct GateSample {
     pub over: f64,
 }
 
-/// Loads a study case at spacing `dx`, its oil released `shift`·Δx off in x, ending at `end`.
+/// Loads a study case at spacing `dx`, its oil released `shift`·Δx off in x, ending at `end`,
+/// validated and within `limits` (as `sph run` checks a case before building anything).
 pub fn load_study_case(
     cases_dir: Option<&Path>,
     k: usize,
     dx: f64,
     shift: f64,
     end: Option<f64>,
+    limits: &Limits,
 ) -> Result<Case> {
     let (case, path) = read_study_case(cases_dir, k)?;
     let (oil, cx) = case
@@ -187,7 +193,21 @@ pub fn load_study_case(
     if let Some(e) = end {
         sets.push(format!("time.end={e}"));
     }
-    apply_overrides(&case, &sets).map_err(|e| anyhow!("{}: {e}", path.display()))
+    let case = apply_overrides(&case, &sets).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let mut errors = validate(&case);
+    if errors.is_empty() {
+        errors = Estimate::of(&case).refusals(&case, limits);
+    }
+    if !errors.is_empty() {
+        let lines: Vec<String> = errors.iter().map(|e| format!("  {e}")).collect();
+        bail!(
+            "{} with {}: refused before anything is built:\n{}",
+            path.display(),
+            sets.join(" "),
+            lines.join("\n")
+        );
+    }
+    Ok(case)
 }
 
 fn run_label(k: usize, shift: f64) -> String {
@@ -228,7 +248,14 @@ pub fn run_study(opts: &StudyOptions) -> Vec<(String, Result<StudyRow>)> {
 }
 
 fn run_one(opts: &StudyOptions, k: usize, shift: f64, threads: usize) -> Result<StudyRow> {
-    let case = load_study_case(opts.cases_dir.as_deref(), k, opts.dx, shift, opts.end)?;
+    let case = load_study_case(
+        opts.cases_dir.as_deref(),
+        k,
+        opts.dx,
+        shift,
+        opts.end,
+        &opts.limits,
+    )?;
     let dir = opts.out.join(run_label(k, shift));
     let mut ro = RunOptions::new(&dir);
     ro.threads = Some(threads);

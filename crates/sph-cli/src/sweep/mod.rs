@@ -20,7 +20,7 @@ use std::time::Instant;
 
 use crate::jobs::cores;
 use crate::plot::oil_plots;
-use sph_case::{load_case, Case};
+use sph_case::{load_case_within, Case, Limits};
 use sph_sim::output::csv::CsvTable;
 use sph_sim::{run, GateSeries, RunOptions};
 
@@ -50,11 +50,14 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// Write VTU snapshots in every run.
     pub write_vtu: bool,
+    /// The size limits each run's case must keep (a point beyond them is an invalid run;
+    /// `--allow-large` lifts them).
+    pub limits: Limits,
 }
 
 impl SweepOptions {
     /// A sweep of `case` over `sets` with the defaults: output in `out/<case name>-sweep`,
-    /// as many jobs as runs or cores, all cores, VTU written.
+    /// as many jobs as runs or cores, all cores, VTU written, this machine's size limits.
     pub fn new(case: impl Into<PathBuf>, sets: &[String]) -> Self {
         SweepOptions {
             case: case.into(),
@@ -63,6 +66,7 @@ impl SweepOptions {
             jobs: None,
             threads: None,
             write_vtu: true,
+            limits: Limits::for_this_machine(),
         }
     }
 }
@@ -211,7 +215,7 @@ pub fn sweep(
         return Err(SweepError::Arguments("--threads must be at least 1".into()));
     }
     let points = spec.points();
-    let cases = load_points(&opts.case, &points)?;
+    let cases = load_points(&opts.case, &points, &opts.limits)?;
     let n_ok = cases.iter().filter(|c| c.is_ok()).count();
     let case_name = cases
         .iter()
@@ -260,10 +264,11 @@ pub fn sweep(
 fn load_points(
     case: &Path,
     points: &[SweepPoint],
+    limits: &Limits,
 ) -> Result<Vec<Result<Case, String>>, SweepError> {
     let cases: Vec<Result<Case, String>> = points
         .iter()
-        .map(|p| load_case(case, &p.sets).map_err(|e| e.to_string()))
+        .map(|p| load_case_within(case, &p.sets, limits).map_err(|e| e.to_string()))
         .collect();
     if cases.iter().any(|c| c.is_ok()) {
         return Ok(cases);
