@@ -515,10 +515,11 @@ fn a_corrupt_or_mismatched_checkpoint_exits_2_with_the_reason() {
 }
 
 #[test]
-fn a_collapsing_time_step_exits_3_naming_the_fastest_particle() {
-    // the dam break at CFL 1: speeds reach tens of km/s and Δt falls towards 0 (it used to
-    // reach exactly 0, the step count climbing with time frozen)
-    let dir = Scratch::new("cli-dt-collapse");
+fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
+    // the dam break at CFL 1: its density leaves the band within 0.05 s; left to run, speeds
+    // reached tens of km/s and Δt fell towards 0 (it used to reach exactly 0, the step count
+    // climbing with time frozen; the Δt floor is tested in sph-sim's run.rs)
+    let dir = Scratch::new("cli-blow-up");
     let out_dir = dir.join("out");
     let out = sph([
         "run",
@@ -535,8 +536,9 @@ fn a_collapsing_time_step_exits_3_naming_the_fastest_particle() {
     assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
     let err = String::from_utf8_lossy(&out.stderr);
     for word in [
-        "time step collapsed",
-        "fastest particle",
+        "density left its band",
+        "fluid particle",
+        "rho/rho0",
         "(x, z)",
         "last good sample",
     ] {

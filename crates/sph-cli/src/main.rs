@@ -235,7 +235,11 @@ mod status {
 /// The exit status of a failed run.
 fn failure_status(e: &anyhow::Error) -> u8 {
     match e.downcast_ref::<SimError>() {
-        Some(SimError::Diverged { .. } | SimError::TimeStepCollapsed { .. }) => status::DIVERGED,
+        Some(
+            SimError::Diverged { .. }
+            | SimError::TimeStepCollapsed { .. }
+            | SimError::DensityOutOfBand { .. },
+        ) => status::DIVERGED,
         Some(SimError::Checkpoint { .. }) => status::BAD_INPUT,
         _ => status::FAILED,
     }

@@ -296,8 +296,9 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             }
             let dt = self.solver.step(&self.built.motion);
             let dt_first = *self.dt_first.get_or_insert(dt);
-            if let Some(e) =
-                first_non_finite(&self.solver).or_else(|| collapsed(&self.solver, dt, dt_first))
+            if let Some(e) = first_non_finite(&self.solver)
+                .or_else(|| out_of_band(&self.solver, &self.built.params))
+                .or_else(|| collapsed(&self.solver, dt, dt_first))
             {
                 // the recorders hold the rows of the last good sample
                 self.write_tables()?;
@@ -492,6 +493,32 @@ fn collapsed<S: Stepper>(s: &S, dt: f64, dt_first: f64) -> Option<SimError> {
     })
 }
 
+/// The band of ρ/ρ0 a fluid particle's density must stay in (the default of DualSPHysics's
+/// `RhopOutMin`/`RhopOutMax` for water, 700–1300 kg/m³): weakly compressible flow keeps it
+/// within a few per cent (the validation cases stay within 0.89–1.07).
+pub const DENSITY_BAND: (f64, f64) = (0.7, 1.3);
+
+/// The first fluid particle (in array order) whose density is outside [`DENSITY_BAND`] of
+/// its phase's reference density, as the error that stops the run.
+fn out_of_band<S: Stepper>(s: &S, params: &sph_physics::Params) -> Option<SimError> {
+    let ps = s.particles();
+    let (lo, hi) = DENSITY_BAND;
+    let ratio = |i: usize| ps.rho[i] / params.phases[ps.phase[i] as usize].eos.rho0;
+    let i = (0..ps.len())
+        .find(|&i| ps.kind[i] == sph_physics::Kind::Fluid && !(lo..=hi).contains(&ratio(i)))?;
+    Some(SimError::DensityOutOfBand {
+        t: s.time(),
+        step: s.steps(),
+        id: ps.id[i],
+        phase: ps.phase[i],
+        x: ps.x[i],
+        z: ps.z[i],
+        ratio: ratio(i),
+        lo,
+        hi,
+    })
+}
+
 /// The first particle (in array order) whose position, velocity, density or pressure is not
 /// finite, as the error that stops the run.
 fn first_non_finite<S: Stepper>(s: &S) -> Option<SimError> {
@@ -585,4 +612,85 @@ fn write_frame(path: &Path, ps: &Particles, t: f64) -> Result<()> {
         extra: &extra,
     };
     write_vtu(path, &frame, t).map_err(io_at("writing", path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::build::build;
+    use sph_case::parse_case_str;
+    use sph_kernels::WendlandC2;
+    use sph_physics::Kind;
+
+    const TANK: &str = r#"Case(
+        name: "guards",
+        fluid: (
+            dx: 0.05,
+            phases: [(name: "water", rho0: 1000.0)],
+            blocks: [Rectangle(phase: "water", x0: 0.0, z0: 0.0, x1: 0.5, z1: 0.3)],
+        ),
+        geometry: (walls: [Tank(x0: 0.0, z0: 0.0, width: 0.5, height: 0.5)]),
+        time: (end: 0.01),
+    )"#;
+
+    /// A still tank's solver and its parameters; `edit` changes its particles first.
+    fn tank(edit: impl FnOnce(&mut Particles)) -> (Solver<WendlandC2>, sph_physics::Params) {
+        let case = parse_case_str(TANK, Path::new("guards.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&case);
+        let mut ps = built.particles.clone();
+        edit(&mut ps);
+        let params = built.params.clone();
+        (Solver::new(ps, params.clone(), built.limit), params)
+    }
+
+    #[test]
+    fn a_fluid_density_outside_the_band_stops_the_run_naming_the_particle() {
+        let (s, params) = tank(|_| {});
+        assert!(out_of_band(&s, &params).is_none());
+        for (factor, side) in [(1.31, "above"), (0.69, "below")] {
+            let mut edited = u32::MAX;
+            let (s, params) = tank(|ps| {
+                let k = (0..ps.len()).rfind(|&i| ps.kind[i] == Kind::Fluid).unwrap();
+                ps.rho[k] *= factor;
+                edited = ps.id[k];
+            });
+            match out_of_band(&s, &params) {
+                Some(SimError::DensityOutOfBand { id, ratio, .. }) => {
+                    assert_eq!(id, edited, "{side}");
+                    let ps = s.particles();
+                    let i = (0..ps.len()).find(|&i| ps.id[i] == id).unwrap();
+                    assert_eq!(ratio, ps.rho[i] / 1000.0, "{side}");
+                    assert!(
+                        !(DENSITY_BAND.0..=DENSITY_BAND.1).contains(&ratio),
+                        "{side}"
+                    );
+                }
+                e => panic!("{side}: {e:?}"),
+            }
+        }
+        // a boundary particle's density is not the fluid's to check
+        let (s, params) = tank(|ps| {
+            let b = (0..ps.len()).find(|&i| ps.kind[i] != Kind::Fluid).unwrap();
+            ps.rho[b] *= 2.0;
+        });
+        assert!(out_of_band(&s, &params).is_none());
+    }
+
+    #[test]
+    fn a_time_step_a_thousandth_of_the_first_stops_the_run_naming_the_fastest_particle() {
+        let mut fast = 0u32;
+        let (s, _) = tank(|ps| {
+            let k = (0..ps.len()).find(|&i| ps.kind[i] == Kind::Fluid).unwrap();
+            ps.vx[k] = 300.0;
+            fast = ps.id[k];
+        });
+        assert!(collapsed(&s, 1e-3 * 1e-4, 1e-4).is_none());
+        match collapsed(&s, 0.99e-3 * 1e-4, 1e-4) {
+            Some(SimError::TimeStepCollapsed { id, speed, .. }) => {
+                assert_eq!(id, fast);
+                assert_eq!(speed, 300.0);
+            }
+            e => panic!("{e:?}"),
+        }
+    }
 }
