@@ -592,6 +592,16 @@ impl Limits {
         }
     }
 
+    /// The limits of a command line: [`Limits::lifted`] with `--allow-large`, else
+    /// [`Limits::for_this_machine`].
+    pub fn of_command(allow_large: bool) -> Limits {
+        if allow_large {
+            Limits::lifted()
+        } else {
+            Limits::for_this_machine()
+        }
+    }
+
     /// The limits of `--allow-large`: none but the hard ones ([`HARD_MAX_COUNT`] particles
     /// and cells, and finite figures).
     pub fn lifted() -> Limits {

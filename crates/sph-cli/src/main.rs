@@ -141,7 +141,7 @@ fn main() -> ExitCode {
             jobs,
             threads,
             write_vtu: !no_vtu,
-            limits: limits(allow_large),
+            limits: Limits::of_command(allow_large),
         }),
         Command::Render {
             outdir,
@@ -162,7 +162,7 @@ fn main() -> ExitCode {
             case,
             sets,
             allow_large,
-        } => match load_case_within(&case, &sets, &limits(allow_large)) {
+        } => match load_case_within(&case, &sets, &Limits::of_command(allow_large)) {
             Ok(c) => {
                 print!("{}", check(&c).render(&c));
                 ExitCode::SUCCESS
@@ -195,7 +195,7 @@ fn main() -> ExitCode {
             render,
             allow_large,
         } => {
-            let c = match load_case_within(&case, &sets, &limits(allow_large)) {
+            let c = match load_case_within(&case, &sets, &Limits::of_command(allow_large)) {
                 Ok(c) => c,
                 Err(e) => {
                     eprintln!("{e}");
@@ -209,15 +209,6 @@ fn main() -> ExitCode {
             opts.write_vtu = !no_vtu;
             run_command(&c, &opts, quiet, render)
         }
-    }
-}
-
-/// The size limits of a case: this machine's, or only the hard ones with `--allow-large`.
-fn limits(allow_large: bool) -> Limits {
-    if allow_large {
-        Limits::lifted()
-    } else {
-        Limits::for_this_machine()
     }
 }
 

@@ -102,11 +102,7 @@ pub fn main(a: Args) -> Result<bool> {
             .join("boom-study")
             .join(format!("dx{dx}"))
     });
-    let limits = if a.allow_large {
-        Limits::lifted()
-    } else {
-        Limits::for_this_machine()
-    };
+    let limits = Limits::of_command(a.allow_large);
     // every run's case is checked before any starts: a refused one stops the study at once
     for &k in &cases {
         for &s in &shifts {
