@@ -50,6 +50,7 @@ fn study(ctx: &Ctx) -> Result<Vec<Row>> {
         out: ctx.dir.clone(),
         vtu: true,
         render: false,
+        limits: sph_case::Limits::for_this_machine(),
     };
     let rows = run_study(&opts);
     write_outputs(&ctx.dir, &rows, dx)?;
