@@ -70,14 +70,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         bail!("the case has no free-surface gauge to measure the water level");
     }
     let end = report.summary.simulated_time_s;
-    let in_window = |ts: &[f64], v: &[f64]| -> Vec<f64> {
-        ts.iter()
-            .zip(v)
-            .filter(|(&t, v)| t >= end - WINDOW && v.is_finite())
-            .map(|(_, &v)| v)
-            .collect()
-    };
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let in_window = |ts: &[f64], v: &[f64]| tail(ts, v, end - WINDOW);
     let dz_mean = mean(&in_window(&t, &dz));
     let level = swl
         + mean(
@@ -185,6 +178,20 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     ];
     out.plot(ctx, plot, &series)?;
     Ok(out)
+}
+
+/// The finite samples of `v(t)` from time `from` on.
+pub(super) fn tail(t: &[f64], v: &[f64], from: f64) -> Vec<f64> {
+    t.iter()
+        .zip(v)
+        .filter(|(&t, v)| t >= from && v.is_finite())
+        .map(|(_, &v)| v)
+        .collect()
+}
+
+/// The mean of `v` (NaN-free input; 0 for none).
+pub(super) fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
 /// The heave's period (s) and logarithmic decrement per period about `mean`, from its first

@@ -11,6 +11,7 @@
 //! compresses). Extremes are taken while the peak-to-peak height stays above
 //! [`KEEP`] of the first: below that, the tank's residual sloshing blurs them.
 
+use super::floating::{mean, tail};
 use super::{Bound, ByResolution, Ctx, Outcome, Plot};
 use anyhow::{bail, Context, Result};
 use sph_case::BodyMotionSpec;
@@ -195,15 +196,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     measure("roll", &roll, t_roll, &ROLL);
     // where the motions settle (the case's release: +20 mm and +5° from the upright
     // equilibrium, so −20 mm and −5° there)
-    let settled = |v: &[f64]| {
-        let tail: Vec<f64> = t
-            .iter()
-            .zip(v)
-            .filter(|(&t, v)| t >= end - SETTLE && v.is_finite())
-            .map(|(_, &v)| v)
-            .collect();
-        tail.iter().sum::<f64>() / tail.len().max(1) as f64
-    };
+    let settled = |v: &[f64]| mean(&tail(&t, v, end - SETTLE));
     out.metric(
         "heave_settled",
         1000.0 * settled(&heave),
