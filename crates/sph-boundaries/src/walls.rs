@@ -28,6 +28,11 @@ pub struct WallParticle {
     pub pos: Point2<f64>,
     /// Unit wall normal, pointing into the fluid.
     pub normal: Vector2<f64>,
+    /// From the particle to its ghost node, its mirror image through the nearest point of the
+    /// walls (a corner's vertex where that is nearest), twice its distance to the wall line:
+    /// where the modified dynamic boundary condition (`sph_physics::english2021`) samples
+    /// the fluid for it.
+    pub ghost: Vector2<f64>,
     /// From a free-slip wall.
     pub free_slip: bool,
 }
@@ -57,6 +62,8 @@ pub struct WallDistance {
     pub fluid_side: bool,
     /// Unit normal (into the fluid) at the nearest point.
     pub normal: Vector2<f64>,
+    /// The nearest point of the walls.
+    pub nearest: Point2<f64>,
     /// Index of the wall line.
     pub line: usize,
 }
@@ -123,6 +130,7 @@ impl WallSet {
             distance: best,
             fluid_side: side > 0.0 || (best == 0.0),
             normal,
+            nearest: q0,
             line: self.segments[k0].line,
         })
     }
@@ -211,6 +219,7 @@ impl WallSet {
                     kept.push(WallParticle {
                         pos: p,
                         normal: q.normal,
+                        ghost: 2.0 * (q.nearest - p),
                         free_slip: self.lines[q.line].free_slip,
                     });
                 }
@@ -298,6 +307,38 @@ mod tests {
             .find(|w| (w.pos - Point2::new(-0.15, 0.25)).norm() < 1e-9)
             .unwrap();
         assert!((left.normal - Vector2::new(1.0, 0.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn ghost_nodes_mirror_each_particle_through_the_nearest_wall_point() {
+        let dx = 0.1;
+        let set = WallSet::new(tank(0.0, 0.0, 1.0, 0.5, false, false, false));
+        let parts = set.particles(dx, 3);
+        let at = |x: f64, z: f64| {
+            parts
+                .iter()
+                .find(|w| (w.pos - Point2::new(x, z)).norm() < 1e-9)
+                .unwrap()
+                .ghost
+        };
+        // under the bed: straight up, twice the depth
+        assert!((at(0.55, -0.25) - Vector2::new(0.0, 0.5)).norm() < 1e-12);
+        // behind the left wall: to the right
+        assert!((at(-0.05, 0.25) - Vector2::new(0.1, 0.0)).norm() < 1e-12);
+        // in the corner: through the corner's vertex
+        assert!((at(-0.15, -0.05) - Vector2::new(0.3, 0.1)).norm() < 1e-12);
+        // every ghost lies on the fluid side, twice its particle's distance from the walls
+        // away from it
+        for w in &parts {
+            let g = set.query(w.pos + w.ghost).unwrap();
+            let me = set.query(w.pos).unwrap();
+            assert!(g.fluid_side && g.distance > 0.0, "{:?}", w.pos);
+            assert!(
+                (w.ghost.norm() - 2.0 * me.distance).abs() < 1e-12,
+                "{:?}",
+                w.pos
+            );
+        }
     }
 
     #[test]

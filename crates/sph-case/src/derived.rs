@@ -57,16 +57,22 @@ impl Case {
         }
     }
 
-    /// The number of wall particle layers: `geometry.layers`, else enough to cover the kernel
-    /// support for dynamic walls (⌈support·h/Δx⌉) and one for repulsive walls.
+    /// The number of wall particle layers: `geometry.layers`, else
+    /// [`Case::default_wall_layers`].
     pub fn wall_layers(&self) -> u32 {
+        self.geometry.layers.unwrap_or(self.default_wall_layers())
+    }
+
+    /// The wall layers the boundary model needs: enough to cover the kernel support for
+    /// dynamic walls, modified or not (⌈support·h/Δx⌉), and one for repulsive walls.
+    pub fn default_wall_layers(&self) -> u32 {
         let f = &self.fluid;
-        self.geometry
-            .layers
-            .unwrap_or(match self.geometry.boundary {
-                BoundaryModel::Dynamic => (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32,
-                BoundaryModel::Repulsive => 1,
-            })
+        match self.geometry.boundary {
+            BoundaryModel::Dynamic | BoundaryModel::ModifiedDynamic => {
+                (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32
+            }
+            BoundaryModel::Repulsive => 1,
+        }
     }
 
     /// The height of the fluid as written (m): the top of the fluid blocks minus their bottom

@@ -6,7 +6,7 @@
 //! tank at x = 10¹² m gives ~10²⁶ cells, which the limit refuses, instead of an allocation
 //! that aborts the program.
 
-use crate::schema::{BoundaryModel, Case, ViscosityModel};
+use crate::schema::{Case, ViscosityModel};
 use crate::validate::FieldError;
 
 /// Bytes per particle of a run: the particle arrays, the integrator's saved state, the rates,
@@ -316,12 +316,7 @@ impl Estimate {
         if self.fluid_particles >= self.boundary_particles || self.boundary_particles.is_nan() {
             return "fluid.dx".into();
         }
-        let default_layers = match case.geometry.boundary {
-            BoundaryModel::Dynamic => {
-                (case.fluid.kernel.support() * case.fluid.h_factor - 1e-9).ceil() as u32
-            }
-            BoundaryModel::Repulsive => 1,
-        };
+        let default_layers = case.default_wall_layers();
         if case.geometry.layers.is_some_and(|l| l > default_layers) {
             return "geometry.layers".into();
         }

@@ -49,8 +49,10 @@ pub enum Scheme {
     #[default]
     Paper2018,
     /// δ⁺-SPH (Sun et al. 2017): the case's settings plus particle shifting once per step
-    /// (`sph-physics/src/sun2017.rs`) and, where the case sets no density diffusion, δ-SPH
-    /// with the hydrostatic correction of Fourtakas et al. (2019) at the case's δ.
+    /// (`sph-physics/src/sun2017.rs`), the tensile control of Sun et al. (2018), where the
+    /// case sets no density diffusion δ-SPH with the hydrostatic correction of Fourtakas et
+    /// al. (2019) at the case's δ, modified dynamic walls (English et al. 2021) where the case
+    /// has dynamic ones, and no background pressure.
     DeltaPlusSph,
 }
 

@@ -10,7 +10,8 @@
 //!
 //! Cases: (a) single-phase dam break, dynamic walls, artificial viscosity, Shepard every 30
 //! steps, Fourtakas density diffusion (and a Molteni–Colagrossi variant with a free-slip
-//! wall, and one with a moving piston and no diffusion); (b) two-phase water + oil drop,
+//! wall, one with a moving piston and no diffusion, and that one with modified dynamic walls,
+//! English et al. 2021); (b) two-phase water + oil drop,
 //! laminar viscosity, interface term, Morris surface tension, with repulsive walls and with
 //! dynamic walls.
 
@@ -45,6 +46,7 @@ fn fluid(x: f64, z: f64, rho: f64, ph: u8) -> NewParticle {
         flags: 0,
         body: 0,
         normal: (0.0, 0.0),
+        ghost: (0.0, 0.0),
     }
 }
 
@@ -79,7 +81,12 @@ fn box_walls(ps: &mut Particles, nx: i32, nz: i32, layers: i32, rho: f64, slip: 
             }
             let fl = if slip && i >= nx { flags::FREE_SLIP } else { 0 };
             let (x, z) = ((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX);
-            ps.push(wall(x, z, rho, (0.0, 0.0), fl));
+            // the ghost node: the mirror image through the nearest point of the box
+            let (nx_, nz_) = (x.clamp(0.0, nx as f64 * DX), z.max(0.0));
+            ps.push(NewParticle {
+                ghost: (2.0 * (nx_ - x), 2.0 * (nz_ - z)),
+                ..wall(x, z, rho, (0.0, 0.0), fl)
+            });
         }
     }
 }
@@ -255,6 +262,14 @@ fn main() {
         (
             "dam_piston_no_ddt",
             Box::new(|| dam_break(DensityDiffusion::None, false, true)),
+        ),
+        (
+            "dam_piston_mdbc",
+            Box::new(|| {
+                let mut s = dam_break(DensityDiffusion::None, false, true);
+                s.params.walls = WallModel::ModifiedDynamic;
+                s
+            }),
         ),
         ("two_phase_repulsive", Box::new(|| two_phase(true))),
         ("two_phase_dynamic", Box::new(|| two_phase(false))),

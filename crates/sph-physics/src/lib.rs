@@ -6,7 +6,8 @@
 //! the pair loop: [`colagrossi_landrini2003`] (continuity (5') and pressure gradient (6):
 //! `Continuity`, `PressureGradient`), [`monaghan1992`] (`ArtificialViscosity`),
 //! [`monaghan2005`] (`LaminarViscosity`, eq. 7), [`grenier2009`] (`InterfaceTerm`, eq. 8),
-//! [`crespo2007`] (`DynamicWalls`, dynamic boundary particles), [`monaghan_kos1999`]
+//! [`crespo2007`] (`DynamicWalls`, dynamic boundary particles), [`english2021`]
+//! (`ModifiedDynamicWalls`, their density from ghost nodes in the fluid), [`monaghan_kos1999`]
 //! (`RepulsiveWalls`), [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density
 //! diffusion), [`morris2000`] (surface tension, eq. 9–18, a post-pass term), [`tait`]
 //! (eq. 19), [`shepard`] (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24,
@@ -25,6 +26,7 @@ pub mod altomare2017;
 pub mod body_motion;
 pub mod colagrossi_landrini2003;
 pub mod crespo2007;
+pub mod english2021;
 pub mod forces;
 pub mod fourtakas2019;
 pub mod grenier2009;

@@ -30,6 +30,9 @@ pub enum ViscosityKind {
 pub enum WallModel {
     /// Dynamic boundary particles: pressure from continuity + EOS, as fluid pairs.
     Dynamic,
+    /// Modified dynamic boundary particles (English et al. 2021, [`crate::english2021`]):
+    /// pressure extrapolated from the fluid at each particle's ghost node.
+    ModifiedDynamic,
     /// Monaghan & Kos (1999) repulsive force from one layer of wall particles.
     Repulsive {
         /// Still-water level z (m), for the force's depth factor.

@@ -156,6 +156,12 @@ particle_arrays! {
         nx: f64 = |q| q.normal.0,
         /// Wall normal z, indexed by id.
         nz: f64 = |q| q.normal.1,
+        /// From a boundary particle to its ghost node, x, in its body's frame (m): where the
+        /// modified dynamic boundary condition samples the fluid ([`crate::english2021`]);
+        /// indexed by id.
+        gx: f64 = |q| q.ghost.0,
+        /// The same, z (m), indexed by id.
+        gz: f64 = |q| q.ghost.1,
     }
 }
 
@@ -284,6 +290,9 @@ pub struct NewParticle {
     pub body: u16,
     /// Wall normal (into the fluid), zero for fluid.
     pub normal: (f64, f64),
+    /// From a boundary particle to its ghost node (m), its mirror image through the wall
+    /// ([`crate::english2021`]); zero for fluid.
+    pub ghost: (f64, f64),
 }
 
 impl Particles {
@@ -320,6 +329,7 @@ mod tests {
             flags: flags::FREE_SLIP,
             body: 3,
             normal: (0.0, 1.0),
+            ghost: (0.0, 0.0),
         }
     }
 

@@ -11,6 +11,7 @@
 
 use crate::colagrossi_landrini2003::{Continuity, PressureGradient};
 use crate::crespo2007::DynamicWalls;
+use crate::english2021::ModifiedDynamicWalls;
 use crate::fourtakas2019::Fourtakas;
 use crate::grenier2009::InterfaceTerm;
 use crate::molteni_colagrossi2009::MolteniColagrossi;
@@ -62,6 +63,7 @@ fn viscosity<U: SchemeUser, G: PairTerm>(params: &Params, user: U, pressure: G) 
 fn walls<U: SchemeUser, T: PairTerm>(params: &Params, user: U, terms: T) -> U::Output {
     match params.walls {
         WallModel::Dynamic => diffusion(params, user, (terms, DynamicWalls)),
+        WallModel::ModifiedDynamic => diffusion(params, user, (terms, ModifiedDynamicWalls)),
         WallModel::Repulsive {
             still_water_level,
             depth,

@@ -1,10 +1,11 @@
 //! The solver state and one time step: neighbour sort, rates, predictor, sort, rates,
 //! corrector (two force evaluations per step).
 
+use crate::english2021::{extrapolate_walls, WallExtrapolation};
 use crate::forces::{compute_rates, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
-use crate::params::{Params, Shifting};
+use crate::params::{Params, Shifting, WallModel};
 use crate::particles::{Kind, Particles};
 use crate::shepard::shepard_filter;
 use crate::sun2017::{shift_particles, ShiftWork};
@@ -36,6 +37,7 @@ pub struct Solver<K: Kernel> {
     rates: Rates,
     work: Workspace,
     shift: ShiftWork,
+    walls: WallExtrapolation,
     /// The floating bodies' states (one per `params.floating`), after the last step.
     rigid: Vec<RigidState>,
     /// Their loads at the last force evaluation.
@@ -61,6 +63,7 @@ impl<K: Kernel> Solver<K> {
             rates: Rates::default(),
             work: Workspace::default(),
             shift: ShiftWork::default(),
+            walls: WallExtrapolation::default(),
             rigid: params.floating.iter().map(RigidState::at_rest).collect(),
             loads: vec![BodyLoad::default(); params.floating.len()],
             params,
@@ -96,6 +99,7 @@ impl<K: Kernel> Solver<K> {
             + self.rates.heap_bytes()
             + self.work.heap_bytes()
             + self.shift.heap_bytes()
+            + self.walls.heap_bytes()
             + self.cells.heap_bytes()) as f64
             / n as f64
     }
@@ -117,11 +121,31 @@ impl<K: Kernel> Solver<K> {
     }
 
     /// The time step the next step would take, from one force evaluation of the current state
-    /// (the state is not advanced; the evaluation is not counted).
+    /// (the state is not advanced; the evaluation is not counted), with the bodies at rest in
+    /// their reference positions.
     pub fn initial_dt(&mut self) -> f64 {
         self.sort();
+        self.set_walls(&crate::NoBodies, self.time);
         self.evaluate();
         time_step(&self.params, &self.particles, &self.rates)
+    }
+
+    /// With modified dynamic walls, sets the boundary particles' pressure from the fluid at
+    /// their ghost nodes, the bodies placed by `motion` at `t` (the floating ones by their
+    /// current rigid states); nothing otherwise.
+    fn set_walls(&mut self, motion: &dyn BodyMotion, t: f64) {
+        if self.params.walls != WallModel::ModifiedDynamic {
+            return;
+        }
+        let poses = Poses::new(motion, t, &self.params.floating, &self.rigid);
+        extrapolate_walls(
+            &self.kernel,
+            &self.params,
+            &mut self.particles,
+            &self.cells,
+            &poses,
+            &mut self.walls,
+        );
     }
 
     /// One force evaluation of the current (sorted) state into `self.rates`.
@@ -165,9 +189,10 @@ impl<K: Kernel> Solver<K> {
             shepard_filter(&self.kernel, &mut self.particles, &self.cells);
             update_pressure(&mut self.particles, &self.params);
         }
+        let t = self.time;
+        self.set_walls(motion, t);
         self.evaluate();
         self.force_evaluations += 1;
-        let t = self.time;
         let a_n = self.body_accelerations(motion, t);
         let dt = time_step(&self.params, &self.particles, &self.rates)
             .min(self.body_dt_limit(motion, &a_n));
@@ -183,6 +208,7 @@ impl<K: Kernel> Solver<K> {
             &Poses::new(motion, t + 0.5 * dt, &self.params.floating, &self.rigid),
         );
         self.sort();
+        self.set_walls(motion, t + 0.5 * dt);
         self.evaluate();
         self.force_evaluations += 1;
         let a_half = self.body_accelerations(motion, t + 0.5 * dt);

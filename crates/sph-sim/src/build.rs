@@ -82,7 +82,7 @@ pub fn build(case: &Case) -> Built {
     let walls = WallSet::new(case.wall_lines());
     let (wx0, wz0, wx1, wz1) = walls.bbox().unwrap_or((0.0, 0.0, 1.0, 1.0));
     let origin = (wx0, wz0);
-    let layers = layer_count(case);
+    let layers = case.wall_layers();
     let fluid = fluid_points(case, &fluid_walls(case), origin);
     let column = FluidColumn::of(&fluid, dx);
     let c0 = reference_sound_speed(case, column.height);
@@ -103,6 +103,7 @@ pub fn build(case: &Case) -> Built {
             flags: 0,
             body: 0,
             normal: (0.0, 0.0),
+            ghost: (0.0, 0.0),
         });
     }
     let rho_ref = f.phases[0].rho0;
@@ -172,18 +173,6 @@ fn fluid_walls(case: &Case) -> WallSet {
     WallSet::new(all_lines)
 }
 
-/// The number of wall layers: `geometry.layers`, else enough to cover the kernel support for
-/// dynamic walls (⌈support·h/Δx⌉) and one for repulsive walls.
-fn layer_count(case: &Case) -> u32 {
-    let f = &case.fluid;
-    case.geometry
-        .layers
-        .unwrap_or(match case.geometry.boundary {
-            BoundaryModel::Dynamic => (f.kernel.support() * f.h_factor - 1e-9).ceil() as u32,
-            BoundaryModel::Repulsive => 1,
-        })
-}
-
 /// The vertical extent of the fluid lattice.
 struct FluidColumn {
     /// Height of the fluid (m): the depth of the c0 rule (0 without fluid).
@@ -250,7 +239,13 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
             ViscosityModel::Laminar => ViscosityKind::Laminar,
         },
         walls: match case.geometry.boundary {
+            // δ⁺-SPH's walls are the modified dynamic ones (docs/validation.md, "Modified
+            // dynamic walls": better on every case measured)
+            BoundaryModel::Dynamic if case.scheme == Scheme::DeltaPlusSph => {
+                WallModel::ModifiedDynamic
+            }
             BoundaryModel::Dynamic => WallModel::Dynamic,
+            BoundaryModel::ModifiedDynamic => WallModel::ModifiedDynamic,
             BoundaryModel::Repulsive => WallModel::Repulsive {
                 still_water_level: column.still_water_level,
                 depth: column.height,
@@ -318,6 +313,7 @@ fn boundary_particle(w: &WallParticle, body: u16, rho_ref: f64, dx: f64) -> NewP
         flags: if w.free_slip { flags::FREE_SLIP } else { 0 },
         body,
         normal: (w.normal.x, w.normal.y),
+        ghost: (w.ghost.x, w.ghost.y),
     }
 }
 
@@ -511,4 +507,46 @@ fn floating_law(f: &Floating, outline: &Outline, body: u16) -> (BodyLaw, Option<
         free: [f.surge, f.heave, f.pitch],
     };
     (BodyLaw::Floating(lines), Some(fb))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sph_case::load_case;
+
+    /// The hydrostatic tank of `cases/`, coarsened to dx = 0.1 m, with `sets` applied.
+    fn tank(sets: &[&str]) -> Built {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/hydrostatic.ron");
+        let mut all = vec!["fluid.dx=0.1".to_string()];
+        all.extend(sets.iter().map(|s| s.to_string()));
+        let case = load_case(std::path::Path::new(file), &all).expect("the hydrostatic case");
+        build(&case)
+    }
+
+    #[test]
+    fn the_schemes_pick_their_wall_models() {
+        assert_eq!(tank(&[]).params.walls, WallModel::Dynamic);
+        let dp = tank(&["scheme=DeltaPlusSph"]).params.walls;
+        assert_eq!(dp, WallModel::ModifiedDynamic);
+        let asked = tank(&["geometry.boundary=ModifiedDynamic"]).params.walls;
+        assert_eq!(asked, WallModel::ModifiedDynamic);
+    }
+
+    #[test]
+    fn every_wall_particle_has_its_ghost_node_in_front_of_the_walls() {
+        let b = tank(&[]);
+        let ps = &b.particles;
+        let mut walls = 0;
+        for i in 0..ps.len() {
+            if ps.kind[i] != Kind::Boundary {
+                continue;
+            }
+            walls += 1;
+            let k = ps.id[i] as usize;
+            let g = nalgebra::Point2::new(ps.x[i] + ps.gx[k], ps.z[i] + ps.gz[k]);
+            let q = b.walls.query(g).unwrap();
+            assert!(q.fluid_side && q.distance > 0.0, "particle {i} ghost {g:?}");
+        }
+        assert!(walls > 100);
+    }
 }

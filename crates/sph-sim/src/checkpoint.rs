@@ -4,10 +4,10 @@
 //! order). A checkpoint records the case it belongs to; restarting with a different case is
 //! refused, except for `time.end`, which may be extended.
 //!
-//! # Format (version 3)
+//! # Format (version 4: version 3 plus the boundary particles' ghost offsets `gx`, `gz`)
 //!
 //! ```text
-//! "BOOMSPH-CHECKPOINT-3\n"   magic, 21 bytes (the last digit is the format version)
+//! "BOOMSPH-CHECKPOINT-4\n"   magic, 21 bytes (the last digit is the format version)
 //! checksum                   u64 LE: xxHash64 (seed 0) of every byte after this field
 //! header length              u64 LE
 //! header                     JSON: format, case_hash, case, n, time, steps, ..., arrays, recorders
@@ -38,10 +38,10 @@ use std::path::Path;
 use xxhash_rust::xxh64::xxh64;
 
 /// The checkpoint format version this build writes and reads.
-pub const FORMAT: u32 = 3;
+pub const FORMAT: u32 = 4;
 /// The magic's part before the version digits.
 const MAGIC_STEM: &[u8] = b"BOOMSPH-CHECKPOINT-";
-const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-3\n";
+const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-4\n";
 /// Magic, checksum, header length.
 const PREAMBLE: usize = MAGIC.len() + 8 + 8;
 
@@ -1172,9 +1172,9 @@ mod tests {
         let b = with_header(|h| h["arrays"][0] = "y".into());
         assert_refused(&b, "holds the arrays");
         // the previous format
-        let mut v2 = b"BOOMSPH-CHECKPOINT-2\n".to_vec();
+        let mut v2 = b"BOOMSPH-CHECKPOINT-3\n".to_vec();
         v2.extend_from_slice(&f.bytes[MAGIC.len()..]);
-        assert_refused(&v2, "format version 2; this boomsph reads version 3");
+        assert_refused(&v2, "format version 3; this boomsph reads version 4");
         assert_refused(b"Case(name: \"x\")", "not a boomsph checkpoint");
         assert_refused(&[0xff; 100], "not a boomsph checkpoint");
     }

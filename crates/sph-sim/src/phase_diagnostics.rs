@@ -576,6 +576,7 @@ mod tests {
             flags: 0,
             body: 0,
             normal: (0.0, 0.0),
+            ghost: (0.0, 0.0),
         }
     }
 

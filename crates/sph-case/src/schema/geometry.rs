@@ -21,6 +21,10 @@ pub enum BoundaryModel {
     Dynamic,
     /// Repulsive boundary force of Monaghan & Kos (1999) on one layer of wall particles.
     Repulsive,
+    /// Modified dynamic boundary particles (English et al. 2021): the dynamic particles'
+    /// pressure extrapolated from the fluid at each one's ghost node, its mirror image
+    /// through the wall.
+    ModifiedDynamic,
 }
 
 /// One wall.
@@ -69,7 +73,7 @@ pub struct Geometry {
     #[serde(default)]
     pub boundary: BoundaryModel,
     /// Number of wall particle layers; default: enough to cover the kernel support
-    /// (⌈support·h/Δx⌉) for Dynamic, 1 for Repulsive.
+    /// (⌈support·h/Δx⌉) for Dynamic and ModifiedDynamic, 1 for Repulsive.
     #[serde(default)]
     pub layers: Option<u32>,
     /// Piston wave makers; default none.

@@ -145,7 +145,7 @@ fn check_floating(c: &mut Checker, case: &Case, base: &str, f: &Floating, outlin
     if case.geometry.boundary == BoundaryModel::Repulsive {
         c.err(
             base,
-            "expected geometry.boundary: Dynamic for a floating body (the repulsive walls' normals do not turn with a body), found Repulsive",
+            "expected geometry.boundary: Dynamic or ModifiedDynamic for a floating body (the repulsive walls' normals do not turn with a body), found Repulsive",
         );
     }
     let ok_mass = match (f.density, f.mass) {

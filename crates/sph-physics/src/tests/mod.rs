@@ -60,6 +60,7 @@ pub(crate) fn fluid(x: f64, z: f64, v: (f64, f64), rho: f64, phase: u8) -> NewPa
         flags: 0,
         body: 0,
         normal: (0.0, 0.0),
+        ghost: (0.0, 0.0),
     }
 }
 
