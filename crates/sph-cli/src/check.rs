@@ -15,6 +15,8 @@ pub struct CheckReport {
     pub boundary: usize,
     /// Wall layers.
     pub layers: u32,
+    /// The wall model the scheme runs with.
+    pub walls: sph_physics::WallModel,
     /// Smoothing length (m).
     pub h: f64,
     /// Speed of sound per phase (m/s).
@@ -79,6 +81,7 @@ pub fn check(case: &Case) -> CheckReport {
         fluid_per_phase,
         boundary: n - nf,
         layers: built.layers,
+        walls: built.params.walls,
         h: built.params.h,
         c0: built.params.phases.iter().map(|p| p.eos.c0).collect(),
         dt0,
@@ -134,9 +137,16 @@ impl CheckReport {
         for (name, n) in &self.fluid_per_phase {
             let _ = writeln!(s, "fluid       {n} particles of {name}");
         }
+        let walls = match self.walls {
+            sph_physics::WallModel::Dynamic => "dynamic boundary particles",
+            sph_physics::WallModel::ModifiedDynamic => {
+                "modified dynamic boundary particles (English et al. 2021)"
+            }
+            sph_physics::WallModel::Repulsive { .. } => "repulsive walls (Monaghan & Kos 1999)",
+        };
         let _ = writeln!(
             s,
-            "boundary    {} particles in {} layers",
+            "boundary    {} particles in {} layers: {walls}",
             self.boundary, self.layers
         );
         let _ = writeln!(s, "total       {}", nf + self.boundary);
@@ -194,5 +204,28 @@ impl CheckReport {
         );
         let _ = writeln!(s, "{}", self.estimate.render());
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_report_names_the_wall_model_the_scheme_runs_with() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/hydrostatic.ron");
+        let line = |sets: &[&str]| {
+            let mut all = vec!["fluid.dx=0.1".to_string()];
+            all.extend(sets.iter().map(|s| s.to_string()));
+            let case = sph_case::load_case(std::path::Path::new(file), &all).unwrap();
+            let text = check(&case).render(&case);
+            text.lines()
+                .find(|l| l.starts_with("boundary"))
+                .unwrap()
+                .to_string()
+        };
+        assert!(line(&[]).ends_with(": dynamic boundary particles"));
+        let dp = line(&["scheme=DeltaPlusSph"]);
+        assert!(dp.contains("modified dynamic boundary particles"), "{dp}");
     }
 }
