@@ -357,14 +357,14 @@ mod tests {
             seen.push(ArrayInfo { name, indexing: ix });
         });
         assert_eq!(seen, Particles::ARRAYS);
-        assert_eq!(seen.len(), 16);
+        assert_eq!(seen.len(), 18);
         let mut f64s = 0;
         ps.for_each_array(|_, _, a| {
             if let Array::F64(v) = a {
                 f64s += v.len()
             }
         });
-        assert_eq!(f64s, 11);
+        assert_eq!(f64s, 13);
         ps.for_each_array_mut(|name, _, a| {
             if let (ArrayMut::F64(v), "rho") = (a, name) {
                 v[0] = 7.0;

@@ -1167,8 +1167,8 @@ mod tests {
         // a case hash that does not match the case (a writer's bug)
         let b = with_header(|h| h["case_hash"] = "0123456789abcdef".into());
         assert_refused(&b, "case hash 0123456789abcdef in the checkpoint");
-        let b = with_header(|h| h["format"] = 4.into());
-        assert_refused(&b, "its header says format 4");
+        let b = with_header(|h| h["format"] = 5.into());
+        assert_refused(&b, "its header says format 5");
         let b = with_header(|h| h["arrays"][0] = "y".into());
         assert_refused(&b, "holds the arrays");
         // the previous format
