@@ -83,36 +83,40 @@ fn one_two_and_three_threads_give_identical_outputs() {
 /// same run loop to the same bits and the same output files as the built-in solver.
 #[test]
 fn a_stepper_behind_the_trait_gives_the_built_in_bits() {
-    use sph_kernels::WendlandC2;
-    use sph_physics::{BodyMotion, Particles, Solver, Stepper, StepperState};
+    use sph_physics::{BodyMotion, Particles, Stepper, StepperState};
     use sph_sim::{run_with_stepper, NoProgress};
 
-    /// A backend the run loop knows only through the trait.
-    struct Wrapped(Solver<WendlandC2>);
+    /// A backend the run loop knows only through the trait (the built-in solver, taken
+    /// behind the trait from `sph-sim`, so that this test does not compile the pair loops
+    /// again).
+    struct Wrapped(Box<dyn Stepper + Send>);
     impl Stepper for Wrapped {
         fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
             self.0.step(motion)
         }
         fn particles(&self) -> &Particles {
-            &self.0.particles
+            self.0.particles()
         }
         fn time(&self) -> f64 {
-            self.0.time
+            self.0.time()
         }
         fn steps(&self) -> u64 {
-            self.0.steps
+            self.0.steps()
         }
         fn last_dt(&self) -> f64 {
-            self.0.last_dt
+            self.0.last_dt()
         }
         fn force_evaluations(&self) -> u64 {
-            self.0.force_evaluations
+            self.0.force_evaluations()
         }
         fn bytes_per_particle(&self) -> f64 {
             self.0.bytes_per_particle()
         }
         fn restore(&mut self, s: StepperState) {
-            Stepper::restore(&mut self.0, s)
+            self.0.restore(s)
+        }
+        fn floating(&self) -> Vec<sph_physics::FloatingRecord> {
+            self.0.floating()
         }
     }
 
@@ -127,7 +131,7 @@ fn a_stepper_behind_the_trait_gives_the_built_in_bits() {
         &case,
         &opts,
         |b| {
-            let s = Wrapped(Solver::new(b.particles.clone(), b.params.clone(), b.limit));
+            let s = Wrapped(b.solver(case.fluid.kernel));
             Box::new(s) as Box<dyn Stepper + Send>
         },
         &mut |s| {

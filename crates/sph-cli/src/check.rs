@@ -1,8 +1,6 @@
 //! `sph check`: what a case will run, without running it.
 
 use sph_case::Case;
-use sph_kernels::with_kernel;
-use sph_physics::Solver;
 use sph_sim::build;
 use std::fmt::Write;
 
@@ -71,12 +69,7 @@ pub fn check(case: &Case) -> CheckReport {
         .collect();
     let n = ps.len();
     let nf = ps.n_fluid();
-    let (dt0, per) = with_kernel!(case.fluid.kernel, K => {
-        let mut s: Solver<K> = Solver::new(built.particles.clone(), built.params.clone(), built.limit);
-        let dt = s.initial_dt();
-        // what one evaluation allocated, plus the integrator's saved state (5 f64)
-        (dt, s.bytes_per_particle() + 40.0)
-    });
+    let (dt0, per) = built.first_step(case.fluid.kernel);
     CheckReport {
         fluid_per_phase,
         boundary: n - nf,

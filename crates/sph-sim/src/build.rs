@@ -62,6 +62,36 @@ pub struct Built {
     pub motion: RigidBodies,
 }
 
+impl Built {
+    /// The built-in solver of this case with the kernel `kernel`, behind the [`Stepper`]
+    /// trait (e.g. for [`crate::run_with_stepper`] with a backend that wraps it). Not generic,
+    /// for the reason of [`Built::first_step`].
+    ///
+    /// [`Stepper`]: sph_physics::Stepper
+    pub fn solver(&self, kernel: sph_kernels::KernelKind) -> Box<dyn sph_physics::Stepper + Send> {
+        sph_kernels::with_kernel!(kernel, K => {
+            Box::new(sph_physics::Solver::<K>::new(
+                self.particles.clone(),
+                self.params.clone(),
+                self.limit,
+            ))
+        })
+    }
+
+    /// The first time step (s) of a run of this case with the kernel `kernel`, and the heap
+    /// bytes per particle the solver then holds (what one evaluation allocated, plus the
+    /// integrator's saved state of 5 f64). Not generic, so that a crate which asks (`sph
+    /// check`) does not compile the pair loops again for every kernel and scheme.
+    pub fn first_step(&self, kernel: sph_kernels::KernelKind) -> (f64, f64) {
+        sph_kernels::with_kernel!(kernel, K => {
+            let mut s: sph_physics::Solver<K> =
+                sph_physics::Solver::new(self.particles.clone(), self.params.clone(), self.limit);
+            let dt = s.initial_dt();
+            (dt, s.bytes_per_particle() + 40.0)
+        })
+    }
+}
+
 /// Fluid lattice points (x, z, phase index) of the case's blocks, inside the walls: the
 /// lattice of spacing `fluid.dx` anchored at `origin`, the last block containing a point
 /// giving its phase.
