@@ -47,6 +47,9 @@ pub struct ValidationCase {
     pub default: bool,
     /// Its outcome comes from one run, which `--reuse DIR` can read back instead of running.
     pub reusable: bool,
+    /// What its coarse run costs (s on one thread of the development machine, measured in
+    /// CI's `cargo xtask validate`, docs/validation.md): the runs start longest first.
+    pub coarse_cost_s: f64,
     /// Runs it; returns the outcome.
     pub run: fn(&Ctx) -> Result<Outcome>,
 }
@@ -60,6 +63,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: COARSEN,
         default: true,
         reusable: false,
+        coarse_cost_s: 14.0,
         run: hydrostatic::run_case,
     },
     ValidationCase {
@@ -69,6 +73,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: COARSEN,
         default: true,
         reusable: false,
+        coarse_cost_s: 16.0,
         run: dam_break::run_case,
     },
     ValidationCase {
@@ -78,6 +83,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: COARSEN,
         default: true,
         reusable: false,
+        coarse_cost_s: 11.0,
         run: laplace::run_case,
     },
     ValidationCase {
@@ -87,6 +93,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: COARSEN,
         default: true,
         reusable: false,
+        coarse_cost_s: 29.0,
         run: square_droplet::run_case,
     },
     ValidationCase {
@@ -96,6 +103,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: COARSEN,
         default: true,
         reusable: true,
+        coarse_cost_s: 152.0,
         run: floating::run_case,
     },
     ValidationCase {
@@ -105,6 +113,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 4.0,
         default: true,
         reusable: true,
+        coarse_cost_s: 89.0,
         run: floating_decay::run_case,
     },
     ValidationCase {
@@ -114,6 +123,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 3.0,
         default: true,
         reusable: false,
+        coarse_cost_s: 114.0,
         run: oil_plume::run_case,
     },
     ValidationCase {
@@ -123,6 +133,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.5,
         default: true,
         reusable: false,
+        coarse_cost_s: 63.0,
         run: hysing::run_case,
     },
     ValidationCase {
@@ -132,6 +143,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.5,
         default: true,
         reusable: true,
+        coarse_cost_s: 346.0,
         run: waves::run_regular,
     },
     ValidationCase {
@@ -141,6 +153,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.5,
         default: true,
         reusable: true,
+        coarse_cost_s: 243.0,
         run: waves::run_cnoidal,
     },
     ValidationCase {
@@ -148,9 +161,9 @@ pub const CASES: &[ValidationCase] = &[
         file: "sloshing-tank",
         description: "first sloshing mode: frequency vs linear theory, decay vs 2 nu k^2",
         coarsen: COARSEN,
-        // its frequency misses the coarse 3 % bound (+5.2 %): docs/validation.md
-        default: false,
+        default: true,
         reusable: true,
+        coarse_cost_s: 60.0,
         run: sloshing::run_case,
     },
     ValidationCase {
@@ -161,6 +174,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.0,
         default: true,
         reusable: false,
+        coarse_cost_s: 262.0,
         run: oil_beach::run_case,
     },
     ValidationCase {
@@ -171,6 +185,7 @@ pub const CASES: &[ValidationCase] = &[
         coarsen: 2.5,
         default: true,
         reusable: false,
+        coarse_cost_s: 97.0,
         run: towing::run_case,
     },
 ];
@@ -407,15 +422,36 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
 /// every case with it.
 pub const BOTH_SCHEMES: &[&str] = &["dam-break", "laplace-droplet", "hysing-bubble"];
 
+/// The cost of a run with the `DeltaPlusSph` scheme over the paper's (per particle-step,
+/// `cargo xtask bench`: docs/performance.md).
+const DELTA_PLUS_COST: f64 = 2.0;
+
+/// The order in which the tasks start: the longest first (by [`ValidationCase::coarse_cost_s`],
+/// times [`DELTA_PLUS_COST`] for a second-scheme run, times coarsen³ at full resolution: the
+/// particles grow as 1/dx² and the steps as 1/dx), so that two workers finish together.
+fn longest_first(tasks: &[(&ValidationCase, Request, &str)], full: bool) -> Vec<usize> {
+    let cost = |(vc, r, _): &(&ValidationCase, Request, &str)| {
+        let scheme = if r.scheme == Some(Scheme::DeltaPlusSph) {
+            DELTA_PLUS_COST
+        } else {
+            1.0
+        };
+        let size = if full { vc.coarsen.powi(3) } else { 1.0 };
+        vc.coarse_cost_s * scheme * size
+    };
+    let mut order: Vec<usize> = (0..tasks.len()).collect();
+    order.sort_by(|&a, &b| cost(&tasks[b]).total_cmp(&cost(&tasks[a])));
+    order
+}
+
 /// Where a worker leaves one case's result (pass, summary line).
 type Slot = std::sync::Mutex<Option<Result<(bool, String)>>>;
 
 /// Runs the requested cases. Returns whether every check passed.
 ///
-/// With `jobs` > 1 the cases run side by side, each on `threads` (default 1), taken from the
-/// end of the list first (the long wave, beach and second-scheme runs are there), so that the
-/// cores stay busy; the results do not depend on the thread count, and the summary lines are
-/// printed in the list's order.
+/// With `jobs` > 1 the cases run side by side, each on `threads` (default 1), the longest
+/// first ([`longest_first`]), so that the cores stay busy; the results do not depend on the
+/// thread count, and the summary lines are printed in the list's order.
 pub fn run(req: &Request) -> Result<bool> {
     check_request(req)?;
     let root = root();
@@ -447,13 +483,14 @@ pub fn run(req: &Request) -> Result<bool> {
             t.1.threads = Some(req.threads.unwrap_or(1));
         }
     }
+    let order = longest_first(&tasks, req.full);
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<Slot> = tasks.iter().map(|_| Slot::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(i) = tasks.len().checked_sub(k + 1) else {
+                let Some(&i) = order.get(k) else {
                     break;
                 };
                 let (vc, r, _) = &tasks[i];
@@ -486,6 +523,26 @@ mod tests {
         for name in BOTH_SCHEMES {
             let vc = CASES.iter().find(|c| c.name == *name);
             assert!(vc.is_some_and(|c| c.default), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_longest_runs_start_first() {
+        let req = Request::default();
+        let second = Request {
+            scheme: Some(Scheme::DeltaPlusSph),
+            ..Default::default()
+        };
+        let case = |name: &str| CASES.iter().find(|c| c.name == name).unwrap();
+        let tasks = vec![
+            (case("dam-break"), req.clone(), ""),
+            (case("regular-waves-flume"), req.clone(), ""),
+            (case("hysing-bubble"), req.clone(), ""),
+            (case("hysing-bubble"), second, ""),
+        ];
+        assert_eq!(longest_first(&tasks, false), vec![1, 3, 2, 0]);
+        for vc in CASES {
+            assert!(vc.coarse_cost_s > 0.0, "{}", vc.name);
         }
     }
 
