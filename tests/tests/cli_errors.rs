@@ -587,3 +587,42 @@ fn study_and_sweep_refuse_a_run_beyond_the_size_limits_before_building_it() {
     // refused from the estimate alone: nothing was allocated or run
     assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
 }
+
+#[test]
+fn one_limit_is_set_by_its_own_option() {
+    let case = case_path("dam-break.ron");
+    let long = ["--set", "time.end=1e6", "--set", "output.vtu_interval=0"];
+    let check = |more: &[&str]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec!["check".as_ref(), case.as_os_str()];
+        args.extend(
+            long.iter()
+                .chain(more)
+                .map(|a: &&str| -> &std::ffi::OsStr { a.as_ref() }),
+        );
+        sph(args)
+    };
+    // 7e10 steps and 4e8 diagnostics rows: refused, and the messages name the two options
+    let out = check(&[]);
+    assert_eq!(out.status.code(), Some(2), "{}", describe(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("`--max-steps`"), "{err}");
+    assert!(err.contains("`--max-diagnostics-rows`"), "{err}");
+    // raising both lets it through; raising one does not
+    let out = check(&["--max-steps", "1e12", "--max-diagnostics-rows", "1e9"]);
+    assert!(out.status.success(), "{}", describe(&out));
+    let out = check(&["--max-steps", "1e12"]);
+    assert_eq!(out.status.code(), Some(2), "{}", describe(&out));
+    // a limit given by its option holds under --allow-large
+    let out = check(&["--allow-large", "--max-steps", "1e3"]);
+    assert_eq!(out.status.code(), Some(2), "{}", describe(&out));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("set by `--max-steps`"));
+    // a malformed size is a usage error (exit 2) naming the option
+    let out = sph([
+        "check".as_ref(),
+        case.as_os_str(),
+        "--max-memory".as_ref(),
+        "8XB".as_ref(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", describe(&out));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--max-memory"));
+}

@@ -203,10 +203,13 @@ impl Estimate {
     /// the figure, the figure and the limit; empty if the run fits.
     pub fn refusals(&self, case: &Case, limits: &Limits) -> Vec<FieldError> {
         let mut out = Vec::new();
-        let lift = if limits.lifted {
-            " (a hard limit: 32-bit particle and cell indices)"
-        } else {
-            " (`--allow-large` lifts this limit)"
+        let lift = |flag: &str| {
+            if limits.lifted {
+                // under `--allow-large` only a limit given on the command line is finite
+                format!(" (set by `{flag}`)")
+            } else {
+                format!(" (`{flag}` raises this limit, `--allow-large` lifts it)")
+            }
         };
         let n = self.particles();
         if !within(n, HARD_MAX_COUNT) {
@@ -229,11 +232,15 @@ impl Estimate {
             out.push(FieldError::new(
                 field,
                 format!(
-                    "expected a run that fits in {:.0} MiB of memory ({}; {}), found ~{:.0} \
+                    "expected a run that fits in {:.0} MiB of memory ({}{}), found ~{:.0} \
                      MiB: {}, ~{} cells",
                     limits.memory_bytes / MIB,
                     limits.memory_source,
-                    lift.trim().trim_start_matches('(').trim_end_matches(')'),
+                    if limits.lifted {
+                        ""
+                    } else {
+                        "; `--max-memory` raises this limit, `--allow-large` lifts it"
+                    },
                     self.memory_bytes / MIB,
                     self.breakdown(case),
                     count(self.cells)
@@ -248,9 +255,9 @@ impl Estimate {
                      with its margin, in cells of support·h/2 = {} m)",
                     count(HARD_MAX_COUNT.min(limits.cells)),
                     if limits.cells < HARD_MAX_COUNT {
-                        lift
+                        lift("--max-cells")
                     } else {
-                        " (not lifted by `--allow-large`)"
+                        " (not lifted by `--allow-large`)".to_string()
                     },
                     count(self.cells),
                     crate::validate::num(case.fluid.kernel.support() * self.h / CELL_REACH)
@@ -261,9 +268,10 @@ impl Estimate {
             out.push(FieldError::new(
                 self.step_driver(case),
                 format!(
-                    "expected at most {} time steps{lift}, found ~{}: time.end = {} s at \
+                    "expected at most {} time steps{}, found ~{}: time.end = {} s at \
                      dt ~ {:.3e} s ({})",
                     count(limits.steps),
+                    lift("--max-steps"),
                     count(self.steps),
                     crate::validate::num(case.time.end),
                     self.dt,
@@ -275,8 +283,9 @@ impl Estimate {
             out.push(FieldError::new(
                 "output.vtu_interval",
                 format!(
-                    "expected at most {} VTU frames{lift}, found {} (time.end = {} s every {} s)",
+                    "expected at most {} VTU frames{}, found {} (time.end = {} s every {} s)",
                     count(limits.vtu_frames),
+                    lift("--max-vtu-frames"),
                     count(self.vtu_frames),
                     crate::validate::num(case.time.end),
                     crate::validate::num(case.output.vtu_interval.unwrap_or(0.0))
@@ -287,9 +296,10 @@ impl Estimate {
             out.push(FieldError::new(
                 "output.diagnostics_interval",
                 format!(
-                    "expected at most {} diagnostics rows{lift}, found {} (time.end = {} s every \
+                    "expected at most {} diagnostics rows{}, found {} (time.end = {} s every \
                      {} s)",
                     count(limits.diagnostics_rows),
+                    lift("--max-diagnostics-rows"),
                     count(self.diagnostics_rows),
                     crate::validate::num(case.time.end),
                     crate::validate::num(case.output.diagnostics_interval.unwrap_or(0.0))
@@ -609,6 +619,45 @@ impl Limits {
             diagnostics_rows: f64::MAX,
             lifted: true,
         }
+    }
+}
+
+/// Limits set one by one on the command line (`--max-memory`, `--max-cells`, `--max-steps`,
+/// `--max-vtu-frames`, `--max-diagnostics-rows`): each given one replaces that limit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LimitOverrides {
+    /// Memory of the run (bytes).
+    pub memory_bytes: Option<f64>,
+    /// Cells of the neighbour grid (never above [`HARD_MAX_COUNT`]).
+    pub cells: Option<f64>,
+    /// Time steps.
+    pub steps: Option<f64>,
+    /// VTU frames.
+    pub vtu_frames: Option<f64>,
+    /// Diagnostics rows.
+    pub diagnostics_rows: Option<f64>,
+}
+
+impl Limits {
+    /// These limits with the given ones replaced (the cells at most [`HARD_MAX_COUNT`]).
+    pub fn with(mut self, o: &LimitOverrides) -> Limits {
+        if let Some(m) = o.memory_bytes {
+            self.memory_bytes = m;
+            self.memory_source = "set by `--max-memory`".into();
+        }
+        if let Some(c) = o.cells {
+            self.cells = c.min(HARD_MAX_COUNT);
+        }
+        if let Some(n) = o.steps {
+            self.steps = n;
+        }
+        if let Some(n) = o.vtu_frames {
+            self.vtu_frames = n;
+        }
+        if let Some(n) = o.diagnostics_rows {
+            self.diagnostics_rows = n;
+        }
+        self
     }
 }
 

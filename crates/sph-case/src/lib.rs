@@ -23,7 +23,7 @@ pub mod validate;
 pub mod waves;
 
 pub use error::{CaseError, CaseErrors};
-pub use estimate::{Estimate, Limits};
+pub use estimate::{Estimate, LimitOverrides, Limits};
 pub use load::{
     load_case, load_case_within, parse_case_str, parse_case_str_with_overrides,
     parse_case_str_within,

@@ -1,7 +1,7 @@
 //! The `sph` command's library: the commands above the embeddable driver
 //! ([`sph_sim`]) and the case format ([`sph_case`]): `sph check` ([`check`]), the boom study
 //! ([`study`], `sph study`), sweeps over case fields ([`sweep`]), PNG line plots ([`plot`]),
-//! PNG/GIF pictures of a run's particles ([`render`]), the progress bar ([`progress`]) and a
+//! PNG/GIF pictures of a run's particles ([`render`]), the size-limit options ([`limits`]), the progress bar ([`progress`]) and a
 //! queue of runs at once ([`jobs`]).
 
 #![warn(missing_docs)]
@@ -9,6 +9,7 @@
 
 pub mod check;
 pub mod jobs;
+pub mod limits;
 pub mod plot;
 pub mod progress;
 pub mod render;

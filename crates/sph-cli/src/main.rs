@@ -3,8 +3,9 @@
 #![forbid(unsafe_code)]
 
 use clap::{Parser, Subcommand};
-use sph_case::{load_case_within, Case, Limits};
+use sph_case::{load_case_within, Case};
 use sph_cli::check::check;
+use sph_cli::limits::LimitArgs;
 use sph_cli::plot::oil_plots;
 use sph_cli::progress::Bar;
 use sph_cli::render::{render, RenderOptions};
@@ -60,11 +61,8 @@ enum Command {
         /// After the run, draw its particles (as `sph render` does; ignored with --no-vtu).
         #[arg(long)]
         render: bool,
-        /// Run a case beyond the size limits (memory over half the machine's RAM, over 10⁸
-        /// time steps, 10⁵ VTU frames, 10⁷ diagnostics rows or 10⁹ cells), which are
-        /// otherwise refused before anything is built.
-        #[arg(long)]
-        allow_large: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Parse and validate a case without running it; print particle counts, h, c0, the first
     /// time step and a memory estimate.
@@ -74,11 +72,8 @@ enum Command {
         /// Override a case field by its dotted name (repeatable).
         #[arg(long = "set", value_name = "FIELD=VALUE")]
         sets: Vec<String>,
-        /// Run a case beyond the size limits (memory over half the machine's RAM, over 10⁸
-        /// time steps, 10⁵ VTU frames, 10⁷ diagnostics rows or 10⁹ cells), which are
-        /// otherwise refused before anything is built.
-        #[arg(long)]
-        allow_large: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Draw a run's particle frames as PNGs (OUTDIR/render/frame_NNNNN.png) and an animated
     /// GIF (OUTDIR/render/animation.gif); works on a finished or a running run.
@@ -116,10 +111,10 @@ enum Command {
         /// Do not write VTU particle files.
         #[arg(long)]
         no_vtu: bool,
-        /// Run points beyond the size limits (as `sph run --allow-large`); otherwise such a
-        /// point is refused before anything is built, as an invalid run.
-        #[arg(long)]
-        allow_large: bool,
+        /// The size limits of every point (as `sph run`'s); a point beyond them is refused
+        /// before anything is built, as an invalid run.
+        #[command(flatten)]
+        limits: LimitArgs,
     },
 }
 
@@ -133,7 +128,7 @@ fn main() -> ExitCode {
             jobs,
             threads,
             no_vtu,
-            allow_large,
+            limits,
         } => sweep_command(SweepOptions {
             case,
             sets,
@@ -141,7 +136,7 @@ fn main() -> ExitCode {
             jobs,
             threads,
             write_vtu: !no_vtu,
-            limits: Limits::of_command(allow_large),
+            limits: limits.limits(),
         }),
         Command::Render {
             outdir,
@@ -158,20 +153,18 @@ fn main() -> ExitCode {
             };
             render_command(&outdir, &opts)
         }
-        Command::Check {
-            case,
-            sets,
-            allow_large,
-        } => match load_case_within(&case, &sets, &Limits::of_command(allow_large)) {
-            Ok(c) => {
-                print!("{}", check(&c).render(&c));
-                ExitCode::SUCCESS
+        Command::Check { case, sets, limits } => {
+            match load_case_within(&case, &sets, &limits.limits()) {
+                Ok(c) => {
+                    print!("{}", check(&c).render(&c));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::from(status::BAD_INPUT)
+                }
             }
-            Err(e) => {
-                eprintln!("{e}");
-                ExitCode::from(status::BAD_INPUT)
-            }
-        },
+        }
         Command::Study(args) => match study::main(args) {
             Ok(true) => ExitCode::SUCCESS,
             Ok(false) => ExitCode::FAILURE,
@@ -193,9 +186,9 @@ fn main() -> ExitCode {
             restart,
             no_vtu,
             render,
-            allow_large,
+            limits,
         } => {
-            let c = match load_case_within(&case, &sets, &Limits::of_command(allow_large)) {
+            let c = match load_case_within(&case, &sets, &limits.limits()) {
                 Ok(c) => c,
                 Err(e) => {
                     eprintln!("{e}");

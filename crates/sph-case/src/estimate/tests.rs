@@ -69,3 +69,43 @@ fn lifted_limits_keep_the_hard_ones() {
     let c = tank(&["time.end=1e6", "output.vtu_interval=0"]);
     assert!(Estimate::of(&c).refusals(&c, &Limits::lifted()).is_empty());
 }
+
+#[test]
+fn a_limit_set_on_the_command_line_replaces_that_one_only() {
+    let c = tank(&["time.end=1e6", "output.vtu_interval=0"]);
+    let e = Estimate::of(&c);
+    let refused = e.refusals(&c, &Limits::for_this_machine());
+    assert_eq!(refused.len(), 1, "{refused:?}");
+    assert!(refused[0].message.contains("`--max-steps`"), "{refused:?}");
+    let more = LimitOverrides {
+        steps: Some(2.0 * e.steps),
+        ..Default::default()
+    };
+    assert!(e
+        .refusals(&c, &Limits::for_this_machine().with(&more))
+        .is_empty());
+    let fewer = LimitOverrides {
+        steps: Some(0.5 * e.steps),
+        ..Default::default()
+    };
+    assert_eq!(
+        e.refusals(&c, &Limits::lifted().with(&fewer)).len(),
+        1,
+        "a lower step limit holds under --allow-large too"
+    );
+    // memory: the message says where the limit comes from
+    let small = tank(&[]);
+    let tiny = LimitOverrides {
+        memory_bytes: Some(1024.0),
+        ..Default::default()
+    };
+    let r = Estimate::of(&small).refusals(&small, &Limits::for_this_machine().with(&tiny));
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!(r[0].message.contains("--max-memory"), "{r:?}");
+    // the cells never go above the hard limit
+    let huge = LimitOverrides {
+        cells: Some(1e300),
+        ..Default::default()
+    };
+    assert_eq!(Limits::lifted().with(&huge).cells, HARD_MAX_COUNT);
+}

@@ -4,7 +4,6 @@ use super::{
     load_study_case, read_study_case, run_study, table, write_outputs, StudyOptions, CASES,
 };
 use anyhow::{anyhow, Result};
-use sph_case::Limits;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -42,10 +41,9 @@ pub struct Args {
     /// when it holds them, else the copies built into `sph`).
     #[arg(long, value_name = "DIR")]
     pub cases_dir: Option<PathBuf>,
-    /// Run cases beyond the size limits (as `sph run --allow-large`), which are otherwise
-    /// refused before any run starts.
-    #[arg(long)]
-    pub allow_large: bool,
+    /// The size limits of every run (as `sph run`'s), checked before any run starts.
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 /// Bad input to `sph study` (an unknown case, a case its options make invalid or too large):
@@ -102,7 +100,7 @@ pub fn main(a: Args) -> Result<bool> {
             .join("boom-study")
             .join(format!("dx{dx}"))
     });
-    let limits = Limits::of_command(a.allow_large);
+    let limits = a.limits.limits();
     // every run's case is checked before any starts: a refused one stops the study at once
     for &k in &cases {
         for &s in &shifts {
