@@ -1,6 +1,6 @@
 //! Floating bodies (issue 16) in whole runs: the same bits on 1 and 2 threads, a restart from
 //! a checkpoint in mid-heave that continues bit for bit, and a moored box whose line holds it
-//! (its tension in `bodies.csv`).
+//! (its tension in `bodies.csv`, its shape in `lines.csv`).
 
 use boomsph_tests::{assert_same_outputs, case_path, Scratch};
 use sph_case::{load_case, Case};
@@ -97,4 +97,25 @@ fn a_line_holds_a_box_and_reports_its_tension() {
     assert!(lowest < -0.07, "{dz:?}");
     let angle = r.bodies.column("box_angle_deg").unwrap();
     assert!(angle.iter().all(|a| *a == 0.0), "pitch is fixed: {angle:?}");
+    // lines.csv draws the line from its anchor to the box's point at every sample
+    let lines = sph_sim::output::CsvTable::read(&dir.join("run").join("lines.csv")).unwrap();
+    assert_eq!(lines.rows().len(), dz.len());
+    let last = sph_sim::recorders::LINE_POINTS - 1;
+    let col = |name: &str| lines.column(name).unwrap_or_else(|| panic!("no {name}"));
+    let (x0, z0) = (col("box_line0_x0"), col("box_line0_z0"));
+    let (xn, zn) = (
+        col(&format!("box_line0_x{last}")),
+        col(&format!("box_line0_z{last}")),
+    );
+    let dx = r.bodies.column("box_x").unwrap();
+    for k in 0..dz.len() {
+        assert_eq!((x0[k], z0[k]), (1.5, 0.0), "the anchor");
+        assert!(
+            (xn[k] - (1.5 + dx[k])).abs() < 1e-9 && (zn[k] - (0.42 + dz[k])).abs() < 1e-9,
+            "sample {k}: the line ends at ({}, {}), the box's point is at z = {}",
+            xn[k],
+            zn[k],
+            0.42 + dz[k]
+        );
+    }
 }

@@ -72,6 +72,23 @@ impl RigidBodies {
         self.attached_pulls(b, s, t).map(|(_, pull)| pull).collect()
     }
 
+    /// The shape of each line of floating body `b` in state `s` at `t`: `n` points from the
+    /// anchor to the body ([`MooringLine::shape`]).
+    pub fn line_shapes(
+        &self,
+        b: &FloatingBody,
+        s: &RigidState,
+        t: f64,
+        n: usize,
+    ) -> Vec<Vec<(f64, f64)>> {
+        self.law(b.body)
+            .map(|l| l.lines())
+            .unwrap_or_default()
+            .iter()
+            .map(|line| line.shape(s.point(b, line.at()), t, n))
+            .collect()
+    }
+
     /// Each line of floating body `b`: where it is attached now (m) and its pull there.
     fn attached_pulls<'a>(
         &'a self,

@@ -124,6 +124,79 @@ impl MooringLine {
     }
 }
 
+impl MooringLine {
+    /// The line's shape at time `t` when the body's point is at `p` (m): `n` ≥ 2 points from
+    /// the anchor (first) to `p` (last), evenly spaced in unstretched length along the line.
+    /// An elastic line is drawn straight, taut or slack. A catenary is its quasi-static
+    /// profile: the part on the bed, then the suspended part by the parametric form of the
+    /// elastic catenary (Irvine 1981) that gives the equations of the module documentation
+    /// at the fairlead; a line so slack that it hangs vertically lies on the bed to below the
+    /// body's point, then rises to it.
+    pub fn shape(&self, p: (f64, f64), t: f64, n: usize) -> Vec<(f64, f64)> {
+        let n = n.max(2);
+        let frac = |k: usize| k as f64 / (n - 1) as f64;
+        match *self {
+            MooringLine::Elastic { anchor, speed, .. } => {
+                let a = (anchor.0 + speed.0 * t, anchor.1 + speed.1 * t);
+                (0..n)
+                    .map(|k| {
+                        let f = frac(k);
+                        (a.0 + f * (p.0 - a.0), a.1 + f * (p.1 - a.1))
+                    })
+                    .collect()
+            }
+            MooringLine::Catenary {
+                anchor,
+                length: l,
+                weight: w,
+                stiffness: ea,
+                ..
+            } => {
+                let xf = p.0 - anchor.0;
+                let zf = (p.1 - anchor.1).max(0.0);
+                let sign = if xf < 0.0 { -1.0 } else { 1.0 };
+                let (h, v) = catenary(xf.abs(), zf, l, w, ea);
+                // (x, z) relative to the anchor at unstretched length s from it
+                let along = |s: f64| -> (f64, f64) {
+                    if h == 0.0 {
+                        // slack: on the bed to below the point, then straight up
+                        let bed = (l - zf).max(0.0);
+                        return if s <= bed {
+                            (xf.abs() * s / bed.max(f64::MIN_POSITIVE), 0.0)
+                        } else {
+                            (xf.abs(), (s - bed).min(zf))
+                        };
+                    }
+                    // vertical tension at the anchor's end of the suspended part
+                    let (grounded, va) = if v < w * l {
+                        (l - v / w, 0.0)
+                    } else {
+                        (0.0, v - w * l)
+                    };
+                    if s <= grounded {
+                        return (s * (1.0 + h / ea), 0.0);
+                    }
+                    let sigma = s - grounded;
+                    let (ra, rs) = (va / h, (va + w * sigma) / h);
+                    (
+                        grounded * (1.0 + h / ea)
+                            + (h / w) * (rs.asinh() - ra.asinh())
+                            + h * sigma / ea,
+                        (h / w) * ((1.0 + rs * rs).sqrt() - (1.0 + ra * ra).sqrt())
+                            + (va * sigma + 0.5 * w * sigma * sigma) / ea,
+                    )
+                };
+                (0..n)
+                    .map(|k| {
+                        let (x, z) = along(frac(k) * l);
+                        (anchor.0 + sign * x, anchor.1 + z)
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
 /// (x_F, z_F) of an elastic catenary with fairlead tensions (H, V) (the equations of the
 /// module documentation).
 fn catenary_ends(h: f64, v: f64, l: f64, w: f64, ea: f64) -> (f64, f64) {
@@ -233,6 +306,60 @@ mod tests {
         }
         // slack: hangs vertically
         assert_eq!(catenary(3.0, 4.0, 10.0, 20.0, 1e6), (0.0, 80.0));
+    }
+
+    #[test]
+    fn a_line_is_drawn_from_its_anchor_to_the_body() {
+        let (l, w, ea) = (10.0, 20.0, 1e4);
+        for (fair, anchor) in [
+            ((8.0, 3.0), (0.0, 0.0)),  // partly on the bed
+            ((-9.3, 3.0), (0.0, 0.0)), // left of its anchor, nearly taut
+            ((6.0, 7.9), (0.0, 0.0)),  // fully suspended
+            ((2.0, 4.0), (1.0, -1.0)), // slack: hangs vertically
+        ] {
+            let line = MooringLine::Catenary {
+                at: (0.0, 0.0),
+                anchor,
+                length: l,
+                weight: w,
+                stiffness: ea,
+            };
+            let pts = line.shape(fair, 0.0, 33);
+            assert_eq!(pts.len(), 33);
+            assert_eq!(pts[0], anchor);
+            let last = pts[32];
+            assert!(
+                (last.0 - fair.0).hypot(last.1 - fair.1) < 1e-6,
+                "{fair:?}: ends at {last:?}"
+            );
+            // never below the anchor's bed, and rising or level from the anchor
+            for p in pts.windows(2) {
+                assert!(p[1].1 >= p[0].1 - 1e-12, "{fair:?}: {pts:?}");
+            }
+            // the stretched length is the unstretched length plus at most T L / EA
+            let drawn: f64 = pts
+                .windows(2)
+                .map(|p| (p[1].0 - p[0].0).hypot(p[1].1 - p[0].1))
+                .sum();
+            let t = line.pull(fair, 0.0).tension;
+            assert!(
+                drawn <= l + t * l / ea + 1e-6
+                    && drawn > 0.98 * l.min((fair.0 - anchor.0).abs() + fair.1 - anchor.1),
+                "{fair:?}: length {drawn}"
+            );
+        }
+        // a taut elastic tow line, its anchor moving
+        let tow = MooringLine::Elastic {
+            at: (0.0, 0.0),
+            anchor: (1.0, 0.0),
+            length: 1.0,
+            stiffness: 10.0,
+            speed: (0.5, 0.0),
+        };
+        assert_eq!(
+            tow.shape((0.0, 0.0), 2.0, 3),
+            vec![(2.0, 0.0), (1.0, 0.0), (0.0, 0.0)]
+        );
     }
 
     #[test]

@@ -108,6 +108,9 @@ pub fn recorders<K: Kernel>(case: &Case, built: &Built) -> Vec<Box<dyn Recorder<
     for name in &case.output.phases {
         r.push(Box::new(PhaseTable::new(name, case.phase_index(name))));
     }
+    if let Some(lines) = Lines::new(built) {
+        r.push(Box::new(lines));
+    }
     r
 }
 
@@ -403,5 +406,58 @@ impl<K: Kernel> Recorder<K> for PhaseTable {
     fn sample(&mut self, at: &At<K>) {
         let st = phase_stats(at.kernel, at.particles, self.phase, at.case.fluid.dx, at.t);
         self.table.push(st.row());
+    }
+}
+
+/// Points per line in `lines.csv`.
+pub const LINE_POINTS: usize = 16;
+
+/// `lines.csv` (cases with mooring or tow lines only): each line's shape at each sample,
+/// [`LINE_POINTS`] points from the anchor to the body, for `sph render` and plots. The
+/// tensions are in `bodies.csv`.
+pub struct Lines(CsvTable);
+
+impl Lines {
+    /// The table of the case's lines; None when it has none.
+    pub fn new(built: &Built) -> Option<Self> {
+        let mut h = vec!["t".to_string()];
+        for b in &built.bodies {
+            let Some(fb) = &b.floating else { continue };
+            let n = built.motion.law(fb.body).map_or(0, |l| l.lines().len());
+            for i in 0..n {
+                for k in 0..LINE_POINTS {
+                    h.push(format!("{}_line{i}_x{k}", b.name));
+                    h.push(format!("{}_line{i}_z{k}", b.name));
+                }
+            }
+        }
+        (h.len() > 1).then(|| Lines(table_of(&h)))
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Lines {
+    fn file(&self) -> String {
+        "lines.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.0
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.0 = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        let mut row = vec![at.t];
+        for b in &at.built.bodies {
+            let Some(fb) = &b.floating else { continue };
+            let state = at
+                .floating
+                .iter()
+                .find(|r| r.body.body == fb.body)
+                .map_or(sph_physics::RigidState::at_rest(fb), |r| r.state);
+            for shape in at.built.motion.line_shapes(fb, &state, at.t, LINE_POINTS) {
+                row.extend(shape.into_iter().flat_map(|(x, z)| [x, z]));
+            }
+        }
+        self.0.push(row);
     }
 }

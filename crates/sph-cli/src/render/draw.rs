@@ -20,6 +20,9 @@ pub(super) struct Header<'a> {
     pub(super) t: f64,
     /// The first oil gate's name and passing share (%) at `t`.
     pub(super) oil: Option<(&'a str, f64)>,
+    /// The mooring and tow lines at `t` (each a polyline from anchor to body, m), drawn over
+    /// the particles.
+    pub(super) lines: &'a [Vec<(f64, f64)>],
 }
 
 impl Header<'_> {
@@ -290,6 +293,9 @@ pub(super) fn draw_frame(p: &Particles, view: &View, header: &Header) -> Result<
     }
 
     draw_particles(&mut buf, p, view);
+    for line in header.lines {
+        draw_polyline(&mut buf, view, line, LINE);
+    }
 
     // A thin rule under the header band.
     let rule = i64::from(view.header) - 1;
@@ -355,6 +361,33 @@ pub(super) fn draw_frame(p: &Particles, view: &View, header: &Header) -> Result<
             .map_err(|e| anyhow!("drawing the header: {e}"))?;
     }
     Ok(buf)
+}
+
+/// Colour of mooring and tow lines.
+const LINE: [u8; 3] = [20, 20, 20];
+
+/// A polyline of data points, 2 pixels wide, clipped to the area below the header.
+fn draw_polyline(buf: &mut [u8], view: &View, points: &[(f64, f64)], c: [u8; 3]) {
+    let (w, _) = view.size();
+    let top = i64::from(view.header);
+    for seg in points.windows(2) {
+        let (a, b) = (
+            view.to_px(seg[0].0, seg[0].1),
+            view.to_px(seg[1].0, seg[1].1),
+        );
+        if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
+            continue;
+        }
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        // half-pixel steps; a segment beyond 10⁵ pixels is off the picture anyway
+        let steps = (2.0 * len).ceil().clamp(1.0, 2e5) as usize;
+        for k in 0..=steps {
+            let f = k as f64 / steps as f64;
+            let (x, y) = (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1));
+            let (x0, y0) = ((x - 1.0).round() as i64, (y - 1.0).round() as i64);
+            fill_rect(buf, w, (x0, y0.max(top), x0 + 2, (y0 + 2).max(top)), c);
+        }
+    }
 }
 
 /// Fills the pixel rectangle `[x0, x1) × [y0, y1)` (already clipped or clipped here).

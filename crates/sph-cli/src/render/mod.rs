@@ -1,7 +1,7 @@
 //! Pictures of a run: one PNG per particle frame and an animated GIF of them (`sph render`).
 //!
 //! [`render`] reads a run's output folder — `particles.pvd` and the `vtu/*.vtu` files it lists,
-//! `oil.csv` and `summary.json` when present — and writes `render/frame_NNNNN.png` (numbered
+//! `oil.csv`, `lines.csv` and `summary.json` when present — and writes `render/frame_NNNNN.png` (numbered
 //! 0, 1, 2, … in the order rendered, so `ffmpeg -i frame_%05d.png` works) and
 //! `render/animation.gif`. It works on a finished run and on one still running (it renders the
 //! frames listed so far).
@@ -10,9 +10,10 @@
 //! small margin, with equal scales on x and z, so the animation does not jump. Particles are
 //! drawn as filled squares of 1.25 particle spacings (estimated from the first frame) on a white
 //! background: water blue, oil dark amber, further phases other palette colours, fixed walls
-//! grey, moving rigid bodies (paddles, booms) dark red. A band above the view holds the case
-//! name, the time and, when `oil.csv` exists, the first gate's passing share at that time
-//! (linearly interpolated in time), with a legend on the right.
+//! grey, moving rigid bodies (paddles, booms) dark red, mooring and tow lines (`lines.csv`,
+//! the sample nearest the frame's time) as black polylines over them. A band above the view
+//! holds the case name, the time and, when `oil.csv` exists, the first gate's passing share at
+//! that time (linearly interpolated in time), with a legend on the right.
 //!
 //! Particles are rasterised straight into an RGB buffer; only the text goes through plotters
 //! (with the embedded DejaVu font of [`crate::plot`]). Frames are drawn in parallel with rayon.
@@ -109,6 +110,7 @@ pub fn render(out_dir: &Path, opts: &RenderOptions) -> Result<RenderReport> {
     let frames = frames_to_draw(out_dir, opts)?;
     let case = case_name(out_dir);
     let oil = OilShare::read(&out_dir.join("oil.csv"))?;
+    let lines = LineShapes::read(&out_dir.join("lines.csv"))?;
     let first = read_particles(&frames[0].1)?;
     let view = View::new(&first, opts.width, time_decimals(&frames), oil.is_some())?;
 
@@ -144,6 +146,7 @@ pub fn render(out_dir: &Path, opts: &RenderOptions) -> Result<RenderReport> {
                     case: &case,
                     t: *t,
                     oil: oil.as_ref().map(|o| (o.gate.as_str(), o.at(*t))),
+                    lines: lines.as_ref().map_or(&[], |l| l.at(*t)),
                 };
                 let rgb = draw_frame(particles, &view, &header)?;
                 write_png(&pngs[i], view.size(), &rgb)?;
@@ -281,6 +284,72 @@ impl OilShare {
         } else {
             p1
         }
+    }
+}
+
+/// A line's shape: a polyline from its anchor to its body (m).
+type Polyline = Vec<(f64, f64)>;
+
+/// The shapes of the mooring and tow lines over time, from `lines.csv` (columns `t`, then
+/// `<body>_line<i>_x<k>`, `<body>_line<i>_z<k>` for each line's points in order).
+#[derive(Debug, Clone, PartialEq)]
+struct LineShapes {
+    /// `(t, lines)` rows in file order, each line a polyline (m).
+    rows: Vec<(f64, Vec<Polyline>)>,
+}
+
+impl LineShapes {
+    /// Reads `path`; `None` if the file does not exist.
+    fn read(path: &Path) -> Result<Option<LineShapes>> {
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let table = CsvTable::read(path).with_context(|| format!("reading {}", path.display()))?;
+        let header = table.header();
+        ensure!(
+            header.first().map(String::as_str) == Some("t") && header.len() % 2 == 1,
+            "{}: expected `t`, then x and z columns in pairs",
+            path.display()
+        );
+        // the line each (x, z) pair of columns belongs to: its name up to `_x<k>`
+        let line_of = |col: &str| col.rsplit_once("_x").map(|(l, _)| l.to_string());
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        for c in (1..header.len()).step_by(2) {
+            let name = line_of(&header[c]).with_context(|| {
+                format!("{}: column `{}` is not an x", path.display(), header[c])
+            })?;
+            match groups.last_mut() {
+                Some((n, cols)) if *n == name => cols.push(c),
+                _ => groups.push((name, vec![c])),
+            }
+        }
+        let rows = table
+            .rows()
+            .iter()
+            .map(|r| {
+                let lines = groups
+                    .iter()
+                    .map(|(_, cols)| cols.iter().map(|&c| (r[c], r[c + 1])).collect())
+                    .collect();
+                (r[0], lines)
+            })
+            .collect();
+        Ok(Some(LineShapes { rows }))
+    }
+
+    /// The lines at the sample nearest `t` (none for an empty table).
+    fn at(&self, t: f64) -> &[Polyline] {
+        let rows = &self.rows;
+        if rows.is_empty() {
+            return &[];
+        }
+        let k = rows.partition_point(|r| r.0 < t).min(rows.len() - 1);
+        let best = if k > 0 && (t - rows[k - 1].0).abs() <= (rows[k].0 - t).abs() {
+            k - 1
+        } else {
+            k
+        };
+        &rows[best].1
     }
 }
 

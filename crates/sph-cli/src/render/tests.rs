@@ -167,6 +167,7 @@ fn frame_pixels_show_the_particles() {
         case: "tiny-tank",
         t: 0.5,
         oil: Some((&oil.gate, oil.at(0.5))),
+        lines: &[],
     };
     assert_eq!(header.lines(2)[1], "t = 0.50 s     oil past g1: 25.0 %");
     let buf = draw_frame(&frame0, &view, &header).unwrap();
@@ -263,4 +264,39 @@ fn case_name_falls_back_to_the_folder_name() {
     assert_eq!(case_name(dir.path()), expected);
     fs::write(dir.path().join("summary.json"), "{\"case\": \"beach\"}").unwrap();
     assert_eq!(case_name(dir.path()), "beach");
+}
+
+#[test]
+fn mooring_lines_are_read_and_drawn_over_the_particles() {
+    let dir = TestDir::new("render-lines");
+    synthetic_run(dir.path());
+    // two samples of one line of two points, from (0.45, 0.25) to (0.55, 0.25) then lower
+    std::fs::write(
+        dir.path().join("lines.csv"),
+        "t,boom_line0_x0,boom_line0_z0,boom_line0_x1,boom_line0_z1\n\
+         0,0.45,0.25,0.55,0.25\n\
+         1,0.45,0.20,0.55,0.20\n",
+    )
+    .unwrap();
+    let lines = LineShapes::read(&dir.path().join("lines.csv"))
+        .unwrap()
+        .unwrap();
+    assert_eq!(lines.at(0.2), &[vec![(0.45, 0.25), (0.55, 0.25)]]);
+    assert_eq!(lines.at(0.9)[0][0], (0.45, 0.20));
+    assert_eq!(lines.at(7.0)[0][0], (0.45, 0.20));
+    let frame0 = read_particles(&dir.path().join("vtu/particles_00000.vtu")).unwrap();
+    let view = View::new(&frame0, 600, 2, false).unwrap();
+    let header = Header {
+        case: "tiny-tank",
+        t: 0.0,
+        oil: None,
+        lines: lines.at(0.0),
+    };
+    let buf = draw_frame(&frame0, &view, &header).unwrap();
+    assert_eq!(pixel(&buf, 600, view.to_px(0.5, 0.25)), [20, 20, 20]);
+    assert_eq!(pixel(&buf, 600, view.to_px(0.5, 0.20)), BACKGROUND);
+    // a table of another shape is refused with its name
+    std::fs::write(dir.path().join("lines.csv"), "t,a_y0\n0,1\n").unwrap();
+    let err = LineShapes::read(&dir.path().join("lines.csv")).unwrap_err();
+    assert!(format!("{err:#}").contains("lines.csv"), "{err:#}");
 }
