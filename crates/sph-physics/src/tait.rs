@@ -43,6 +43,20 @@ impl Tait {
         self.b * (pow - 1.0) + self.pb
     }
 
+    /// Internal (compression) energy per unit mass at density ρ (J/kg), zero at ρ0:
+    /// e(ρ) = ∫_{ρ0}^{ρ} P(ρ')/ρ'² dρ' = (B/ρ0) (r^{γ−1} − 1)/(γ − 1) + (P_b − B)(1/ρ0 − 1/ρ),
+    /// r = ρ/ρ0 ((B/ρ0) ln r for γ = 1): the work the pressure stores, so that a flow without
+    /// dissipation keeps kinetic + potential + internal energy.
+    pub fn internal_energy(&self, rho: f64) -> f64 {
+        let r = rho / self.rho0;
+        let stiff = if self.gamma == 1.0 {
+            r.ln()
+        } else {
+            (r.powf(self.gamma - 1.0) - 1.0) / (self.gamma - 1.0)
+        };
+        self.b / self.rho0 * stiff + (self.pb - self.b) * (1.0 / self.rho0 - 1.0 / rho)
+    }
+
     /// Density (kg/m³) at which the gauge pressure above P_b is `p_gauge` (Pa): the inverse of
     /// [`Tait::pressure`], ρ = ρ0 (1 + p_gauge/B)^{1/γ}.
     #[inline]
@@ -59,6 +73,23 @@ mod tests {
     fn pressure_is_pb_at_rest_density() {
         let t = Tait::new(1000.0, 20.0, 7.0, 5.0);
         assert_eq!(t.pressure(1000.0), 5.0);
+    }
+
+    #[test]
+    fn internal_energy_is_the_integral_of_p_over_rho_squared() {
+        for (gamma, pb) in [(7.0, 0.0), (7.0, 500.0), (1.0, 20.0), (3.5, 0.0)] {
+            let t = Tait::new(1000.0, 20.0, gamma, pb);
+            assert_eq!(t.internal_energy(1000.0), 0.0);
+            for rho in [990.0, 1003.0, 1020.0] {
+                let d = 1e-3;
+                let de = (t.internal_energy(rho + d) - t.internal_energy(rho - d)) / (2.0 * d);
+                let p = t.pressure(rho) / (rho * rho);
+                assert!(
+                    (de - p).abs() < 1e-6 * p.abs().max(1e-3),
+                    "γ {gamma}: {de} vs {p}"
+                );
+            }
+        }
     }
 
     #[test]

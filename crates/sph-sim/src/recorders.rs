@@ -108,6 +108,7 @@ pub fn recorders<K: Kernel>(case: &Case, built: &Built) -> Vec<Box<dyn Recorder<
     for name in &case.output.phases {
         r.push(Box::new(PhaseTable::new(name, case.phase_index(name))));
     }
+    r.push(Box::new(Energy::new()));
     if let Some(lines) = Lines::new(built) {
         r.push(Box::new(lines));
     }
@@ -459,5 +460,92 @@ impl<K: Kernel> Recorder<K> for Lines {
             }
         }
         self.0.push(row);
+    }
+}
+
+/// Columns of `energy.csv`.
+pub const ENERGY_HEADER: [&str; 12] = [
+    "t",
+    "fluid_kinetic",
+    "fluid_potential",
+    "fluid_internal",
+    "wall_internal",
+    "bodies_kinetic",
+    "bodies_potential",
+    "total",
+    "fluid_px",
+    "fluid_pz",
+    "bodies_px",
+    "bodies_pz",
+];
+
+/// `energy.csv`: the energy budget and momentum of the fluid and the floating bodies (J/m and
+/// kg·m/s per m of depth). Potential energy is −m g·r (zero at the origin); internal energy
+/// is Σ m e(ρ) of the phase's equation of state ([`sph_physics::Tait::internal_energy`]),
+/// for the fluid and, apart, for the boundary particles (whose density the dynamic boundary
+/// condition changes); a floating body's kinetic energy is ½ M |v|² + ½ I Ω². Without
+/// dissipation and without paddles (which do work on the fluid), `total` stays constant: its
+/// drift measures what the scheme loses or gains.
+pub struct Energy(CsvTable);
+
+impl Energy {
+    /// An empty table.
+    pub fn new() -> Self {
+        Energy(CsvTable::new(&ENERGY_HEADER))
+    }
+}
+
+impl Default for Energy {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<K: Kernel> Recorder<K> for Energy {
+    fn file(&self) -> String {
+        "energy.csv".into()
+    }
+    fn table(&self) -> &CsvTable {
+        &self.0
+    }
+    fn restore(&mut self, s: RecorderState) {
+        self.0 = s.table;
+    }
+    fn sample(&mut self, at: &At<K>) {
+        let ps = at.particles;
+        let params = &at.built.params;
+        let (gx, gz) = params.gravity;
+        let fluid = |i: usize| ps.kind[i] == Kind::Fluid;
+        let sum = |f: &(dyn Fn(usize) -> f64 + Sync)| fixed_chunk_sum(ps.len(), f);
+        let e = |i: usize| {
+            ps.mass[i]
+                * params.phases[ps.phase[i] as usize]
+                    .eos
+                    .internal_energy(ps.rho[i])
+        };
+        let only = |cond: bool, v: f64| if cond { v } else { 0.0 };
+        let kinetic = sum(&|i| {
+            only(
+                fluid(i),
+                0.5 * ps.mass[i] * (ps.vx[i] * ps.vx[i] + ps.vz[i] * ps.vz[i]),
+            )
+        });
+        let potential = sum(&|i| only(fluid(i), -ps.mass[i] * (gx * ps.x[i] + gz * ps.z[i])));
+        let internal = sum(&|i| only(fluid(i), e(i)));
+        let wall = sum(&|i| only(!fluid(i), e(i)));
+        let px = sum(&|i| only(fluid(i), ps.mass[i] * ps.vx[i]));
+        let pz = sum(&|i| only(fluid(i), ps.mass[i] * ps.vz[i]));
+        let (mut bk, mut bp, mut bpx, mut bpz) = (0.0, 0.0, 0.0, 0.0);
+        for r in at.floating {
+            let (m, s) = (r.body.mass, &r.state);
+            bk += 0.5 * m * (s.vx * s.vx + s.vz * s.vz) + 0.5 * r.body.inertia * s.omega * s.omega;
+            bp += -m * (gx * s.x + gz * s.z);
+            bpx += m * s.vx;
+            bpz += m * s.vz;
+        }
+        let total = kinetic + potential + internal + wall + bk + bp;
+        self.0.push(vec![
+            at.t, kinetic, potential, internal, wall, bk, bp, total, px, pz, bpx, bpz,
+        ]);
     }
 }
