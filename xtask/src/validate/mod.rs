@@ -392,8 +392,13 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
         reuse: req.reuse.clone(),
         sets: req.sets.clone(),
     };
-    let outcome = (vc.run)(&ctx).with_context(|| format!("validation case {}", vc.name))?;
+    let mut outcome = (vc.run)(&ctx).with_context(|| format!("validation case {}", vc.name))?;
     let wall = t0.elapsed().as_secs_f64();
+    let leaks = leaks(ctx.reuse.as_ref().unwrap_or(&dir.join("run")), &dir);
+    for l in &leaks {
+        eprintln!("  [note] {l}");
+        outcome.notes.push(l.clone());
+    }
     let ok = report::finish(vc.name, &ctx, &outcome, wall)?;
     // one run in run/, or several in sub-folders of the case's folder
     let pvd = ctx
@@ -407,13 +412,65 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
         format!("{}/*/particles.pvd", dir.display())
     };
     let line = format!(
-        "{:<14} {}  ({:.0} s)  report: {}  ParaView: {paraview}",
+        "{:<14} {}  ({:.0} s)  report: {}  ParaView: {paraview}{}",
         vc.name,
         if ok { "PASS" } else { "FAIL" },
         wall,
         dir.join("report.md").display(),
+        if leaks.is_empty() {
+            String::new()
+        } else {
+            format!("  [fluid left the walls: {}]", leaks.len())
+        }
     );
     Ok((ok, line))
+}
+
+/// What the runs of a case say of fluid outside the walls' box (`fluid_outside` of
+/// `diagnostics.csv`): one sentence per run that had any, for the report and the summary
+/// line. A run is `run` or, for a case of several runs, each sub-folder of `dir`.
+fn leaks(run: &Path, dir: &Path) -> Vec<String> {
+    let mut runs = vec![run.to_path_buf()];
+    if !run.join("diagnostics.csv").is_file() {
+        runs = std::fs::read_dir(dir)
+            .map(|d| {
+                let mut v: Vec<PathBuf> = d
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.join("diagnostics.csv").is_file())
+                    .collect();
+                v.sort();
+                v
+            })
+            .unwrap_or_default();
+    }
+    let mut out = Vec::new();
+    for r in runs {
+        let Ok(table) = sph_sim::output::CsvTable::read(&r.join("diagnostics.csv")) else {
+            continue;
+        };
+        let (Some(t), Some(n)) = (table.column("t"), table.column("fluid_outside")) else {
+            continue;
+        };
+        let Some(first) = n.iter().position(|&v| v > 0.0) else {
+            continue;
+        };
+        let most = n.iter().cloned().fold(0.0, f64::max);
+        let fluid = std::fs::read_to_string(r.join("summary.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+            .and_then(|v| v["fluid_particles"].as_f64());
+        let share = fluid.map_or(String::new(), |f| {
+            format!(" ({:.2} % of the fluid)", 100.0 * most / f)
+        });
+        out.push(format!(
+            "{}: fluid particles left the walls' box: first at t = {:.2} s, at most {most}{share}, \
+             {} at the end (diagnostics.csv, `fluid_outside`)",
+            r.file_name().and_then(|s| s.to_str()).unwrap_or("run"),
+            t[first],
+            n.last().copied().unwrap_or(0.0)
+        ));
+    }
+    out
 }
 
 /// The cases that `cargo xtask validate` with no case named and no `--scheme` (what CI runs)
@@ -544,6 +601,33 @@ mod tests {
         for vc in CASES {
             assert!(vc.coarse_cost_s > 0.0, "{}", vc.name);
         }
+    }
+
+    #[test]
+    fn fluid_that_left_the_walls_is_reported() {
+        let dir = std::env::temp_dir().join(format!("boomsph-leaks-{}", std::process::id()));
+        let run = dir.join("run");
+        std::fs::create_dir_all(&run).unwrap();
+        let write = |rows: &str| {
+            std::fs::write(
+                run.join("diagnostics.csv"),
+                format!("t,fluid_outside\n{rows}"),
+            )
+            .unwrap()
+        };
+        std::fs::write(run.join("summary.json"), r#"{"fluid_particles": 800}"#).unwrap();
+        write("0,0\n1,0\n");
+        assert!(leaks(&run, &dir).is_empty());
+        write("0,0\n1.5,4\n2,2\n");
+        let l = leaks(&run, &dir);
+        assert_eq!(l.len(), 1, "{l:?}");
+        assert!(
+            l[0].contains("t = 1.50 s")
+                && l[0].contains("at most 4 (0.50 %")
+                && l[0].contains("2 at the end"),
+            "{l:?}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
