@@ -230,12 +230,14 @@ fn run_writes_its_outputs_and_no_temporary_files() {
     assert!(out.status.success(), "{}", describe(&out));
 
     let files = files_under(&out_dir);
-    for f in [
+    let expected = [
         "diagnostics.csv",
+        "energy.csv",
         "probes.csv",
         "summary.json",
         "particles.pvd",
-    ] {
+    ];
+    for f in expected {
         assert!(files.iter().any(|g| g == f), "no {f} in {files:?}");
     }
     let vtus: Vec<&String> = files
@@ -252,7 +254,7 @@ fn run_writes_its_outputs_and_no_temporary_files() {
     assert!(stray.is_empty(), "temporary files left: {stray:?}");
     assert_eq!(
         files.len(),
-        4 + vtus.len(),
+        expected.len() + vtus.len(),
         "unexpected files in the output folder: {files:?}"
     );
 
