@@ -26,15 +26,11 @@ fn a_dam_break_turns_potential_into_kinetic_energy_and_loses_a_little() {
     let e = CsvTable::read(&dir.join("run").join("energy.csv")).unwrap();
     let col = |n: &str| e.column(n).unwrap_or_else(|| panic!("no column {n}"));
     let (ke, pe, total) = (col("fluid_kinetic"), col("fluid_potential"), col("total"));
-    let parts = [
-        "fluid_kinetic",
-        "fluid_potential",
-        "fluid_internal",
-        "wall_internal",
-        "bodies_kinetic",
-        "bodies_potential",
-    ]
-    .map(col);
+    // the parts: every column between `t` and `total`
+    let header = sph_sim::recorders::ENERGY_HEADER;
+    let end = header.iter().position(|&h| h == "total").unwrap();
+    assert_eq!(end, 7, "six parts: {header:?}");
+    let parts: Vec<Vec<f64>> = header[1..end].iter().map(|h| col(h)).collect();
     for k in 0..total.len() {
         let sum: f64 = parts.iter().map(|p| p[k]).sum();
         assert!((sum - total[k]).abs() <= 1e-12 * total[k].abs(), "row {k}");

@@ -81,12 +81,15 @@ impl RigidBodies {
         t: f64,
         n: usize,
     ) -> Vec<Vec<(f64, f64)>> {
-        self.law(b.body)
-            .map(|l| l.lines())
-            .unwrap_or_default()
+        self.lines_of(b)
             .iter()
             .map(|line| line.shape(s.point(b, line.at()), t, n))
             .collect()
+    }
+
+    /// The lines of floating body `b` (none if it has no law).
+    fn lines_of(&self, b: &FloatingBody) -> &[MooringLine] {
+        self.law(b.body).map(|l| l.lines()).unwrap_or_default()
     }
 
     /// Each line of floating body `b`: where it is attached now (m) and its pull there.
@@ -96,14 +99,10 @@ impl RigidBodies {
         s: &'a RigidState,
         t: f64,
     ) -> impl Iterator<Item = ((f64, f64), LinePull)> + 'a {
-        self.law(b.body)
-            .map(|l| l.lines())
-            .unwrap_or_default()
-            .iter()
-            .map(move |line| {
-                let p = s.point(b, line.at());
-                (p, line.pull(p, t))
-            })
+        self.lines_of(b).iter().map(move |line| {
+            let p = s.point(b, line.at());
+            (p, line.pull(p, t))
+        })
     }
 }
 

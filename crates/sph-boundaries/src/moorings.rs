@@ -91,7 +91,7 @@ impl MooringLine {
                 speed,
                 ..
             } => {
-                let a = (anchor.0 + speed.0 * t, anchor.1 + speed.1 * t);
+                let a = anchor_at(anchor, speed, t);
                 let (dx, dz) = (a.0 - p.0, a.1 - p.1);
                 let l = (dx * dx + dz * dz).sqrt();
                 if l <= length || l == 0.0 {
@@ -137,7 +137,7 @@ impl MooringLine {
         let frac = |k: usize| k as f64 / (n - 1) as f64;
         match *self {
             MooringLine::Elastic { anchor, speed, .. } => {
-                let a = (anchor.0 + speed.0 * t, anchor.1 + speed.1 * t);
+                let a = anchor_at(anchor, speed, t);
                 (0..n)
                     .map(|k| {
                         let f = frac(k);
@@ -195,6 +195,11 @@ impl MooringLine {
             }
         }
     }
+}
+
+/// Where an anchor that starts at `anchor` and moves at `speed` is at `t`.
+fn anchor_at(anchor: (f64, f64), speed: (f64, f64), t: f64) -> (f64, f64) {
+    (anchor.0 + speed.0 * t, anchor.1 + speed.1 * t)
 }
 
 /// (x_F, z_F) of an elastic catenary with fairlead tensions (H, V) (the equations of the
@@ -268,6 +273,17 @@ pub fn catenary(xf: f64, zf: f64, l: f64, w: f64, ea: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// A taut elastic tow line whose anchor moves away at 0.5 m/s.
+    fn tow_line() -> MooringLine {
+        MooringLine::Elastic {
+            at: (0.0, 0.0),
+            anchor: (1.0, 0.0),
+            length: 1.0,
+            stiffness: 10.0,
+            speed: (0.5, 0.0),
+        }
+    }
+
     #[test]
     fn an_elastic_line_pulls_only_when_stretched() {
         let l = MooringLine::Elastic {
@@ -282,13 +298,7 @@ mod tests {
         assert!((p.fx - 60.0).abs() < 1e-12 && (p.fz + 80.0).abs() < 1e-12);
         assert_eq!(l.pull((1.0, -1.0), 0.0), LinePull::default());
         // a tow point moving away
-        let tow = MooringLine::Elastic {
-            at: (0.0, 0.0),
-            anchor: (1.0, 0.0),
-            length: 1.0,
-            stiffness: 10.0,
-            speed: (0.5, 0.0),
-        };
+        let tow = tow_line();
         assert!((tow.pull((0.0, 0.0), 2.0).fx - 10.0).abs() < 1e-12);
     }
 
@@ -349,13 +359,7 @@ mod tests {
             );
         }
         // a taut elastic tow line, its anchor moving
-        let tow = MooringLine::Elastic {
-            at: (0.0, 0.0),
-            anchor: (1.0, 0.0),
-            length: 1.0,
-            stiffness: 10.0,
-            speed: (0.5, 0.0),
-        };
+        let tow = tow_line();
         assert_eq!(
             tow.shape((0.0, 0.0), 2.0, 3),
             vec![(2.0, 0.0), (1.0, 0.0), (0.0, 0.0)]
