@@ -7,7 +7,7 @@ use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
 use crate::params::{Params, Shifting, WallModel};
 use crate::particles::{Kind, Particles};
-use crate::shepard::shepard_filter;
+use crate::shepard::{shepard_filter, WallsFilter};
 use crate::sun2017::{shift_particles, ShiftWork};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
@@ -186,7 +186,11 @@ impl<K: Kernel> Solver<K> {
                 .steps
                 .is_multiple_of(self.params.shepard_interval as u64)
         {
-            shepard_filter(&self.kernel, &mut self.particles, &self.cells);
+            let which = match self.params.walls {
+                WallModel::ModifiedDynamic => WallsFilter::KeepNearWalls,
+                _ => WallsFilter::All,
+            };
+            shepard_filter(&self.kernel, &mut self.particles, &self.cells, which);
             update_pressure(&mut self.particles, &self.params);
         }
         let t = self.time;

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::morris2000::{surface_tension, Csf};
-use crate::shepard::shepard_filter;
+use crate::shepard::{shepard_filter, WallsFilter};
 use sph_kernels::Kernel;
 use sph_neighbours::CellList;
 
@@ -38,7 +38,7 @@ fn shepard_reproduces_a_constant_per_phase_on_an_irregular_set() {
     }
     let kernel = WendlandC2::new(1.3 * DX);
     let cells = sorted(&mut ps, &kernel);
-    shepard_filter(&kernel, &mut ps, &cells);
+    shepard_filter(&kernel, &mut ps, &cells, WallsFilter::All);
     for i in 0..ps.len() {
         let expect = match (ps.kind[i], ps.phase[i]) {
             (Kind::Boundary, _) => 1200.0,
@@ -51,6 +51,60 @@ fn shepard_reproduces_a_constant_per_phase_on_an_irregular_set() {
             ps.rho[i]
         );
     }
+}
+
+#[test]
+fn beside_modified_walls_the_filter_leaves_particles_near_a_wall_alone() {
+    // A column of water on a bed, its densities perturbed: with `KeepNearWalls` the particles
+    // within a support of the bed keep their own density, the others are filtered, exactly as
+    // with `All`.
+    let mut ps = Particles::default();
+    let mut seed = 5u64;
+    for i in 0..12 {
+        for k in 0..12 {
+            let rho = 1000.0 * (1.0 + 0.01 * noise(&mut seed));
+            ps.push(fluid(
+                (i as f64 + 0.5) * DX,
+                (k as f64 + 0.5) * DX,
+                (0.0, 0.0),
+                rho,
+                0,
+            ));
+        }
+    }
+    for i in -4..16 {
+        for l in 0..3 {
+            ps.push(wall((i as f64 + 0.5) * DX, -(l as f64 + 0.5) * DX, 1000.0));
+        }
+    }
+    let kernel = WendlandC2::new(1.3 * DX);
+    let cells = sorted(&mut ps, &kernel);
+    let before = ps.rho.clone();
+    let mut all = ps.clone();
+    shepard_filter(&kernel, &mut all, &cells, WallsFilter::All);
+    shepard_filter(&kernel, &mut ps, &cells, WallsFilter::KeepNearWalls);
+    let reach = kernel.support_radius();
+    let (mut kept, mut filtered) = (0, 0);
+    for (i, &old) in before.iter().enumerate() {
+        if ps.kind[i] != Kind::Fluid {
+            assert_eq!(ps.rho[i], old);
+            continue;
+        }
+        // the bed's top layer stands at z = -DX/2
+        if ps.z[i] + 0.5 * DX < reach {
+            assert_eq!(ps.rho[i], old, "kept beside the wall");
+            assert_ne!(all.rho[i], old, "the plain filter changes it");
+            kept += 1;
+        } else {
+            assert_eq!(ps.rho[i], all.rho[i], "filtered as before");
+            assert_ne!(ps.rho[i], old);
+            filtered += 1;
+        }
+    }
+    assert!(
+        kept >= 24 && filtered >= 72,
+        "{kept} kept, {filtered} filtered"
+    );
 }
 
 /// (plain mean, |n|-weighted mean, count) of κR over the interface band of a disc of phase 1,
