@@ -329,6 +329,7 @@ pub fn compare_outputs(a: &Path, b: &Path) -> (Vec<String>, usize) {
     let mut names = vec![
         "diagnostics.csv".to_string(),
         "probes.csv".to_string(),
+        "excluded.csv".to_string(),
         "particles.pvd".to_string(),
     ];
     // the wave outputs, where a case has gauges or moving bodies

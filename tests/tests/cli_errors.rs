@@ -233,6 +233,7 @@ fn run_writes_its_outputs_and_no_temporary_files() {
     let expected = [
         "diagnostics.csv",
         "energy.csv",
+        "excluded.csv",
         "probes.csv",
         "summary.json",
         "particles.pvd",
@@ -290,7 +291,7 @@ fn run_writes_its_outputs_and_no_temporary_files() {
     let mut lines = diag.lines();
     assert_eq!(
         lines.next(),
-        Some("t,step,dt,kinetic_energy,max_speed,fluid_outside,min_rho_ratio,max_rho_ratio,min_fluid_pressure,max_fluid_pressure")
+        Some("t,step,dt,kinetic_energy,max_speed,fluid_outside,excluded,min_rho_ratio,max_rho_ratio,min_fluid_pressure,max_fluid_pressure")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
@@ -518,7 +519,8 @@ fn a_corrupt_or_mismatched_checkpoint_exits_2_with_the_reason() {
 
 #[test]
 fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
-    // the dam break at CFL 1: its density leaves the band within 0.05 s; left to run, speeds
+    // the dam break at CFL 1: its density leaves the band within 0.05 s, and more than 1 % of
+    // the fluid particles are excluded for it; left to run, speeds
     // reached tens of km/s and Δt fell towards 0 (it used to reach exactly 0, the step count
     // climbing with time frozen; the Δt floor is tested in sph-sim's run.rs)
     let dir = Scratch::new("cli-blow-up");
@@ -538,16 +540,23 @@ fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
     assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
     let err = String::from_utf8_lossy(&out.stderr);
     for word in [
-        "density left its band",
+        "fluid particles (",
+        "were excluded",
+        "density out of the band",
         "fluid particle",
         "rho/rho0",
         "(x, z)",
+        "excluded.csv",
         "last good sample",
     ] {
         assert!(err.contains(word), "`{word}` missing from: {err}");
     }
-    let diag = std::fs::read_to_string(out_dir.join("diagnostics.csv")).unwrap();
-    assert!(!diag.to_lowercase().contains("nan"), "{diag}");
+    for file in ["diagnostics.csv", "excluded.csv"] {
+        let text = std::fs::read_to_string(out_dir.join(file)).unwrap();
+        assert!(!text.to_lowercase().contains("nan"), "{file}: {text}");
+    }
+    let excluded = std::fs::read_to_string(out_dir.join("excluded.csv")).unwrap();
+    assert!(excluded.lines().count() >= 2, "{excluded}");
     assert!(!out_dir.join("summary.json").exists());
 }
 

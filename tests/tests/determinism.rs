@@ -75,7 +75,8 @@ fn one_two_and_three_threads_give_identical_outputs() {
             &out,
             &format!("1 thread vs {threads} threads"),
         );
-        assert_eq!(files, 3 + 7, "7 VTU frames expected");
+        // diagnostics, probes, excluded, the PVD file and 7 VTU frames
+        assert_eq!(files, 4 + 7, "7 VTU frames expected");
     }
 }
 
@@ -114,6 +115,9 @@ fn a_stepper_behind_the_trait_gives_the_built_in_bits() {
         }
         fn restore(&mut self, s: StepperState) {
             self.0.restore(s)
+        }
+        fn retain(&mut self, keep: &[bool]) {
+            self.0.retain(keep)
         }
         fn floating(&self) -> Vec<sph_physics::FloatingRecord> {
             self.0.floating()

@@ -162,6 +162,51 @@ fn restart_with_a_probe_outside_the_fluid() {
     assert_same_outputs(&dir.join("straight"), &out, "restart with a dry probe");
 }
 
+/// Water that spills off the end of a floor falls out of the domain and is excluded as it
+/// goes: a run crashed after exclusions, its checkpoint holding them, continues bit for bit,
+/// `excluded.csv` included.
+#[test]
+fn restart_after_exclusions_is_bit_for_bit() {
+    let case = tiny_dam_break(&[
+        "geometry.walls.0=Polyline(points: [(0.0, 0.2286), (0.0, 0.0), (0.08, 0.0)])",
+        "time.end=0.12",
+        "output.diagnostics_interval=0.005",
+        "output.vtu_interval=0.04",
+        "output.checkpoint_wall_s=0.002",
+        "exclusion.max_share=1.0",
+    ]);
+    let dir = Scratch::new("restart-excluded");
+    let reference = run_through(&case, &dir.join("straight"));
+    let excluded = reference.summary.excluded.particles;
+    assert!(excluded >= 20, "{excluded} excluded");
+    let table = sph_sim::output::CsvTable::read(&dir.join("straight/excluded.csv")).unwrap();
+    assert_eq!(table.rows().len(), excluded);
+    assert!(table.column("cause").unwrap().iter().all(|&c| c == 1.0));
+    // each beyond the floor's end or below it
+    let (x, z) = (table.column("x").unwrap(), table.column("z").unwrap());
+    assert!(x.iter().zip(&z).all(|(&x, &z)| x > 0.08 || z < 0.0));
+    // the last sample: the checkpoint before it holds excluded particles
+    let out = dir.join("crash");
+    let last = reference.diagnostics.rows().len() - 1;
+    run_and_crash(&case, &out, last);
+    let built = sph_sim::build(&case);
+    let ckpt = sph_sim::checkpoint::read(&out.join("checkpoint.bin"), &case, &built.particles)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        !ckpt.excluded.rows().is_empty(),
+        "the checkpoint holds no exclusion"
+    );
+    assert_eq!(
+        ckpt.stepper.particles.len() + ckpt.excluded.rows().len(),
+        built.particles.len()
+    );
+    let restarted = run(&case, &options(&out, true), &mut |_| {})
+        .unwrap_or_else(|e| panic!("restart after exclusions: {e:#}"));
+    assert_restart_matches(&reference, &restarted);
+    assert_eq!(restarted.summary.excluded, reference.summary.excluded);
+    assert_same_outputs(&dir.join("straight"), &out, "restart after exclusions");
+}
+
 #[test]
 fn restart_refuses_a_checkpoint_of_another_case() {
     let case = checkpointed_case(&[wet_probe()]);

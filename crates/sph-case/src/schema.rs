@@ -39,6 +39,37 @@ pub struct Case {
     /// Output files and probes.
     #[serde(default)]
     pub output: Output,
+    /// When fluid particles are taken out of a run, and how many a run may lose.
+    #[serde(default)]
+    pub exclusion: Exclusion,
+}
+
+/// Excluded particles: a fluid particle that leaves the domain (the walls' box widened by the
+/// wall layers, below and at the sides) or whose density leaves the band 0.7–1.3 ρ0 is taken
+/// out of the computation and listed in `excluded.csv`; more than `max_share` of the fluid
+/// particles excluded stops the run (exit status 3).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Exclusion {
+    /// The share of the fluid particles (0 to 1) a run may exclude; default 0.01. More
+    /// stops it.
+    #[serde(default = "default_max_excluded_share")]
+    pub max_share: f64,
+}
+
+/// The default [`Exclusion::max_share`]: 1 %.
+pub const DEFAULT_MAX_EXCLUDED_SHARE: f64 = 0.01;
+
+fn default_max_excluded_share() -> f64 {
+    DEFAULT_MAX_EXCLUDED_SHARE
+}
+
+impl Default for Exclusion {
+    fn default() -> Self {
+        Exclusion {
+            max_share: DEFAULT_MAX_EXCLUDED_SHARE,
+        }
+    }
 }
 
 /// The numerical scheme: which of the solver's corrections of the seed paper's model run.
@@ -91,6 +122,7 @@ impl Case {
             geometry,
             time,
             output: Output::default(),
+            exclusion: Exclusion::default(),
         }
     }
 }

@@ -222,7 +222,7 @@ fn failure_status(e: &anyhow::Error) -> u8 {
         Some(
             SimError::Diverged { .. }
             | SimError::TimeStepCollapsed { .. }
-            | SimError::DensityOutOfBand { .. },
+            | SimError::TooManyExcluded { .. },
         ) => status::DIVERGED,
         Some(SimError::Checkpoint { .. }) => status::BAD_INPUT,
         _ => status::FAILED,
@@ -260,8 +260,15 @@ fn run_command(c: &Case, opts: &RunOptions, quiet: bool, render: bool) -> ExitCo
         }
     };
     let s = &r.summary;
+    let excluded = match s.excluded.particles {
+        0 => String::new(),
+        n => format!(
+            ", {n} excluded ({:.2} % of the fluid: excluded.csv)",
+            100.0 * s.excluded.share
+        ),
+    };
     println!(
-        "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s on {} threads, {:.3e} particle-steps/s",
+        "{}: {} particles ({} fluid{excluded}), {} steps to t = {:.4} s in {:.1} s on {} threads, {:.3e} particle-steps/s",
         s.case,
         s.particles,
         s.fluid_particles,

@@ -27,8 +27,12 @@ impl Bar {
 impl Progress for Bar {
     fn update(&mut self, p: &ProgressInfo) {
         self.0.set_position((p.t * 1000.0) as u64);
+        let excluded = match p.excluded {
+            0 => String::new(),
+            n => format!(", {n} excluded"),
+        };
         self.0.set_message(format!(
-            "{:.4} s of {} s, step {}, {:.0} steps/s, dt {:.2e} s",
+            "{:.4} s of {} s, step {}, {:.0} steps/s, dt {:.2e} s{excluded}",
             p.t, p.end, p.steps, p.steps_per_s, p.dt
         ));
     }

@@ -182,8 +182,8 @@ impl CellList {
 
     /// Sorts particles by (cell, id): returns the permutation `order` with which the caller
     /// must rearrange every particle array (`new[k] = old[order[k]]`, see
-    /// [`apply_permutation`]); after that, the list describes the new order. `id` must be a
-    /// permutation of `0..n`. The result depends only on positions and ids, not on the previous
+    /// [`apply_permutation`]); after that, the list describes the new order. The ids must be
+    /// distinct; they may have gaps (particles taken out of a run keep theirs). The result depends only on positions and ids, not on the previous
     /// order, so a run restarted from a checkpoint sorts exactly as the original did.
     pub fn sort(&mut self, x: &[f64], z: &[f64], id: &[u32]) -> &[u32] {
         let n = x.len();
@@ -203,7 +203,10 @@ impl CellList {
                 });
             self.keys = keys;
         }
-        self.pos_of_id.resize(n, 0);
+        // position of each id, u32::MAX for the ids of particles no longer there
+        let ids = id.iter().max().map_or(0, |&m| m as usize + 1);
+        self.pos_of_id.clear();
+        self.pos_of_id.resize(ids, u32::MAX);
         for (k, &i) in id.iter().enumerate() {
             self.pos_of_id[i as usize] = k as u32;
         }
@@ -218,7 +221,7 @@ impl CellList {
         }
         self.order.resize(n, 0);
         let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
-        for &k in &self.pos_of_id {
+        for &k in self.pos_of_id.iter().filter(|&&k| k != u32::MAX) {
             let c = self.keys[k as usize] as usize;
             self.order[cursor[c] as usize] = k;
             cursor[c] += 1;

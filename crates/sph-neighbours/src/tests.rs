@@ -359,8 +359,9 @@ fn sort_is_by_cell_then_id() {
     for (b, cell) in configurations() {
         let (x, z) = cloud(&mut rng, b, cell, 1000);
         let n = x.len();
-        // Ids are a random permutation of 0..n, not the array positions.
-        let mut id: Vec<u32> = (0..n as u32).collect();
+        // Ids are a random permutation of 0..n, not the array positions, with gaps: every
+        // seventh id is missing (particles taken out of a run keep their ids).
+        let mut id: Vec<u32> = (0..n as u32).map(|k| k + k / 6).collect();
         rng.shuffle(&mut id);
         let s = sort_and_permute(b, cell, &x, &z, &id);
 

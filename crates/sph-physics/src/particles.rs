@@ -88,6 +88,21 @@ macro_rules! particle_arrays {
                 jobs.into_par_iter().for_each(|mut j| j.run(order));
             }
 
+            /// Takes the particles at the positions `keep` marks false out of every
+            /// per-position array (the integrator's saved state too, where it has one entry
+            /// per particle), keeping the order of the others. The per-id arrays keep every
+            /// id's entry: the ids left stay valid indices into them
+            /// ([`Particles::id_count`]).
+            pub fn retain(&mut self, keep: &[bool]) {
+                assert_eq!(keep.len(), self.len(), "one flag per particle");
+                $( retain_by(&mut self.$p, keep); )*
+                for v in &mut self.saved {
+                    if v.len() == keep.len() {
+                        retain_by(v, keep);
+                    }
+                }
+            }
+
             /// Heap bytes held by the particle arrays, the integrator's saved state and the
             /// sort's spare buffers.
             pub fn heap_bytes(&self) -> usize {
@@ -261,6 +276,12 @@ impl<T: Copy + Send + Sync> PermuteJob for (&mut Vec<T>, &mut Vec<T>) {
     }
 }
 
+/// Keeps `v[i]` where `keep[i]`.
+fn retain_by<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut k = keep.iter();
+    v.retain(|_| *k.next().unwrap_or(&true));
+}
+
 fn bytes<T>(v: &Vec<T>) -> usize {
     v.capacity() * std::mem::size_of::<T>()
 }
@@ -306,6 +327,13 @@ impl Particles {
         self.x.is_empty()
     }
 
+    /// The number of particle ids (the particles the set was built with, those taken out by
+    /// [`Particles::retain`] included): every `id` is below it, and the per-id arrays have
+    /// this length.
+    pub fn id_count(&self) -> usize {
+        self.x0.len()
+    }
+
     /// Number of fluid particles.
     pub fn n_fluid(&self) -> usize {
         self.kind.iter().filter(|&&k| k == Kind::Fluid).count()
@@ -345,6 +373,29 @@ mod tests {
         assert_eq!(ps.id, [2, 0, 3, 1]);
         assert_eq!(ps.x0, [0.0, 1.0, 2.0, 3.0]);
         assert!(ps.heap_bytes() >= 4 * (12 * 8 + 2 + 1 + 2 + 4));
+    }
+
+    #[test]
+    fn retain_takes_particles_out_of_the_position_arrays_only() {
+        let mut ps = Particles::default();
+        for k in 0..5 {
+            ps.push(particle(k as f64));
+        }
+        ps.permute(&[4, 3, 2, 1, 0], false);
+        ps.saved[0] = ps.x.clone();
+        ps.retain(&[true, false, true, true, false]);
+        assert_eq!(ps.len(), 3);
+        assert_eq!(ps.x, [4.0, 2.0, 1.0]);
+        assert_eq!(ps.id, [4, 2, 1]);
+        assert_eq!(ps.rho, [1004.0, 1002.0, 1001.0]);
+        assert_eq!(ps.saved[0], [4.0, 2.0, 1.0]);
+        // by id: every id's entry is kept
+        assert_eq!(ps.id_count(), 5);
+        assert_eq!(ps.x0, [0.0, 1.0, 2.0, 3.0, 4.0]);
+        // a sort after it works on the particles left
+        ps.permute(&[2, 1, 0], true);
+        assert_eq!(ps.id, [1, 2, 4]);
+        assert_eq!(ps.saved[0], [1.0, 2.0, 4.0]);
     }
 
     #[test]

@@ -30,6 +30,10 @@ pub trait Stepper {
     fn bytes_per_particle(&self) -> f64;
     /// Takes up a saved state (a checkpoint's), replacing the particles and the counters.
     fn restore(&mut self, state: StepperState);
+    /// Takes the particles at the positions `keep` marks false (in the order of
+    /// [`Stepper::particles`]) out of the computation for good, between steps
+    /// ([`Particles::retain`]).
+    fn retain(&mut self, keep: &[bool]);
     /// The floating bodies ([`crate::monaghan2003`]): their states after the last step and
     /// their loads at the last force evaluation; none by default.
     fn floating(&self) -> Vec<FloatingRecord> {
@@ -81,6 +85,9 @@ impl<T: Stepper + ?Sized> Stepper for Box<T> {
     fn restore(&mut self, state: StepperState) {
         (**self).restore(state)
     }
+    fn retain(&mut self, keep: &[bool]) {
+        (**self).retain(keep)
+    }
     fn floating(&self) -> Vec<FloatingRecord> {
         (**self).floating()
     }
@@ -124,6 +131,10 @@ impl<K: Kernel> Stepper for Solver<K> {
         self.set_rigid_states(s.rigid, s.loads);
     }
 
+    fn retain(&mut self, keep: &[bool]) {
+        self.particles.retain(keep);
+    }
+
     fn floating(&self) -> Vec<FloatingRecord> {
         Solver::floating(self)
     }
@@ -157,5 +168,12 @@ mod tests {
         assert!(n > 0 && s.time >= 1e-3 && Stepper::last_dt(&s) > 0.0);
         assert_eq!(n, s.steps);
         assert_eq!(Stepper::particles(&s).len(), 2);
+        // one taken out: the other runs on alone
+        let gone = Stepper::particles(&s).id[0];
+        Stepper::retain(&mut s, &[false, true]);
+        run_until(&mut s, 2e-3);
+        assert_eq!(Stepper::particles(&s).len(), 1);
+        assert_ne!(Stepper::particles(&s).id[0], gone);
+        assert!(s.time >= 2e-3);
     }
 }

@@ -32,16 +32,16 @@ use crate::output::csv::CsvTable;
 use crate::recorders::RecorderState;
 use serde::{Deserialize, Serialize};
 use sph_case::Case;
-use sph_physics::particles::{Array, ArrayMut};
+use sph_physics::particles::{Array, ArrayMut, Indexing};
 use sph_physics::{BodyLoad, Kind, Particles, RigidState, StepperState};
 use std::path::Path;
 use xxhash_rust::xxh64::xxh64;
 
 /// The checkpoint format version this build writes and reads.
-pub const FORMAT: u32 = 4;
+pub const FORMAT: u32 = 5;
 /// The magic's part before the version digits.
 const MAGIC_STEM: &[u8] = b"BOOMSPH-CHECKPOINT-";
-const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-4\n";
+const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-5\n";
 /// Magic, checksum, header length.
 const PREAMBLE: usize = MAGIC.len() + 8 + 8;
 
@@ -58,6 +58,9 @@ pub struct Checkpoint {
     pub vtu_index: usize,
     /// Every recorder's table and state so far, in the run's recorder order.
     pub recorders: Vec<RecorderState>,
+    /// The particles excluded so far (`excluded.csv`, [`crate::exclusion`]): the ids
+    /// missing from the particles.
+    pub excluded: CsvTable,
     /// VTU files so far (time, relative path).
     pub pvd_entries: Vec<(f64, String)>,
 }
@@ -70,7 +73,11 @@ struct Header {
     case_hash: String,
     /// The case without `time.end`.
     case: serde_json::Value,
+    /// Particles in the run (the per-position arrays' length).
     n: usize,
+    /// Particle ids (the per-id arrays' length): the particles built, `n` plus those
+    /// excluded.
+    ids: usize,
     time: f64,
     steps: u64,
     force_evaluations: u64,
@@ -87,6 +94,8 @@ struct Header {
     arrays: Vec<String>,
     /// Per recorder: file, table, extra state.
     recorders: Vec<(String, StoredTable, Vec<Vec<u8>>)>,
+    /// The excluded particles' table.
+    excluded: StoredTable,
 }
 
 /// A CSV table in the header: column names, rows with NaN stored as `None`.
@@ -125,6 +134,7 @@ pub fn encode(path: &Path, case: &Case, c: &Checkpoint) -> Result<Vec<u8>> {
         case_hash: case_hash(&key),
         case: key,
         n: ps.len(),
+        ids: ps.id_count(),
         time: st.time,
         steps: st.steps,
         force_evaluations: st.force_evaluations,
@@ -157,12 +167,15 @@ pub fn encode(path: &Path, case: &Case, c: &Checkpoint) -> Result<Vec<u8>> {
                 )
             })
             .collect(),
+        excluded: (c.excluded.header().to_vec(), rows_out(c.excluded.rows())),
     };
     let hj = serde_json::to_vec(&header).map_err(|source| SimError::Json {
         path: path.to_path_buf(),
         source,
     })?;
-    let mut out = Vec::with_capacity(PREAMBLE + hj.len() + ps.len() * bytes_per_particle());
+    let (by_position, by_id) = bytes_per_particle();
+    let mut out =
+        Vec::with_capacity(PREAMBLE + hj.len() + ps.len() * by_position + ps.id_count() * by_id);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&[0; 8]); // the checksum, filled in below
     out.extend_from_slice(&(hj.len() as u64).to_le_bytes());
@@ -195,15 +208,20 @@ fn seal(bytes: &mut [u8]) {
     }
 }
 
-/// Bytes per particle of the arrays of `Particles::ARRAYS`.
-fn bytes_per_particle() -> usize {
-    let mut size = 0;
-    Particles::default().for_each_array(|_, _, array| {
-        size += match array {
+/// Bytes per particle of the arrays of `Particles::ARRAYS`: of those indexed by position, and
+/// of those by id.
+fn bytes_per_particle() -> (usize, usize) {
+    let mut size = (0, 0);
+    Particles::default().for_each_array(|_, indexing, array| {
+        let b = match array {
             Array::F64(_) => 8,
             Array::U8(_) | Array::Kind(_) => 1,
             Array::U16(_) => 2,
             Array::U32(_) => 4,
+        };
+        match indexing {
+            Indexing::Position => size.0 += b,
+            Indexing::Id => size.1 += b,
         }
     });
     size
@@ -312,17 +330,26 @@ pub fn decode(bytes: &[u8], path: &Path, case: &Case, reference: &Particles) -> 
         )));
     }
     check_header(&header, case, reference.len()).map_err(fail)?;
-    let need = header.n.checked_mul(bytes_per_particle());
+    let (by_position, by_id) = bytes_per_particle();
+    let need = header
+        .n
+        .checked_mul(by_position)
+        .zip(header.ids.checked_mul(by_id))
+        .and_then(|(a, b)| a.checked_add(b));
     if need != Some(r.remaining()) {
         return Err(fail(format!(
-            "{} bytes of particle data, but {} particles take {} bytes",
+            "{} bytes of particle data, but {} particles of {} ids take {} bytes",
             r.remaining(),
             header.n,
+            header.ids,
             need.map_or_else(|| "more than 2^64".to_string(), |b| b.to_string())
         )));
     }
-    let ps = read_particles(&mut r, header.n).map_err(fail)?;
-    check_particles(&ps, case, reference).map_err(fail)?;
+    let ps = read_particles(&mut r, header.n, header.ids).map_err(fail)?;
+    let (h, rows) = header.excluded;
+    let excluded =
+        table_in(&h, rows).map_err(|e| fail(format!("the table of excluded particles: {e}")))?;
+    check_particles(&ps, case, reference, &excluded).map_err(fail)?;
     let mut recorders = Vec::with_capacity(header.recorders.len());
     for (file, (h, rows), extra) in header.recorders {
         let table = table_in(&h, rows).map_err(|e| fail(format!("the table of {file}: {e}")))?;
@@ -353,6 +380,7 @@ pub fn decode(bytes: &[u8], path: &Path, case: &Case, reference: &Particles) -> 
         next_vtu: header.next_vtu,
         vtu_index: header.vtu_index,
         recorders,
+        excluded,
         pvd_entries: header.pvd,
     })
 }
@@ -508,8 +536,18 @@ fn check_header(h: &Header, case: &Case, n: usize) -> std::result::Result<(), St
     if h.steps == 0 && h.time != 0.0 {
         return Err(format!("0 steps, but at t = {} s", h.time));
     }
-    if h.n != n {
-        return Err(format!("holds {} particles, this case builds {n}", h.n));
+    if h.ids != n {
+        return Err(format!(
+            "holds {} particle ids, this case builds {n}",
+            h.ids
+        ));
+    }
+    if h.n > h.ids || h.ids - h.n != h.excluded.1.len() {
+        return Err(format!(
+            "holds {} particles and {} excluded, this case builds {n}",
+            h.n,
+            h.excluded.1.len()
+        ));
     }
     if h.vtu_index != h.pvd.len() {
         return Err(format!(
@@ -531,15 +569,23 @@ fn check_header(h: &Header, case: &Case, n: usize) -> std::result::Result<(), St
     Ok(())
 }
 
-/// The particle arrays of `n` particles, in the order of `Particles::ARRAYS` (the caller has
-/// checked that the reader holds exactly their bytes).
-fn read_particles(r: &mut Reader, n: usize) -> std::result::Result<Particles, String> {
+/// The particle arrays of `n` particles of `ids` ids, in the order of `Particles::ARRAYS`
+/// (the caller has checked that the reader holds exactly their bytes).
+fn read_particles(
+    r: &mut Reader,
+    n_position: usize,
+    ids: usize,
+) -> std::result::Result<Particles, String> {
     let mut ps = Particles::default();
     let mut result = Ok(());
-    ps.for_each_array_mut(|name, _, array| {
+    ps.for_each_array_mut(|name, indexing, array| {
         if result.is_err() {
             return;
         }
+        let n = match indexing {
+            Indexing::Position => n_position,
+            Indexing::Id => ids,
+        };
         let truncated = || format!("truncated in the particle array {name}");
         result = (|| {
             match array {
@@ -597,8 +643,9 @@ fn check_particles(
     ps: &Particles,
     case: &Case,
     reference: &Particles,
+    excluded: &CsvTable,
 ) -> std::result::Result<(), String> {
-    let n = ps.len();
+    let n = reference.len();
     let mut seen = vec![false; n];
     for &id in &ps.id {
         match seen.get_mut(id as usize) {
@@ -609,6 +656,13 @@ fn check_particles(
                 ))
             }
         }
+    }
+    if excluded.header() != crate::exclusion::EXCLUDED_HEADER {
+        return Err(format!(
+            "its table of excluded particles has the columns {:?}, this version's {:?}",
+            excluded.header(),
+            crate::exclusion::EXCLUDED_HEADER
+        ));
     }
     let phases = case.fluid.phases.len();
     if let Some(&p) = ps.phase.iter().find(|&&p| usize::from(p) >= phases) {
@@ -628,7 +682,21 @@ fn check_particles(
             *slot = j;
         }
     }
-    for i in 0..n {
+    for row in excluded.rows() {
+        let id = row[2];
+        let built = (id.fract() == 0.0 && (0.0..n as f64).contains(&id))
+            .then(|| of_id[id as usize])
+            .filter(|&j| j < reference.len());
+        let ok = built.is_some_and(|j| reference.kind[j] == Kind::Fluid)
+            && !std::mem::replace(&mut seen[id as usize], true);
+        if !ok {
+            return Err(format!(
+                "excluded particle id {id} is out of range 0..{n}, repeated, still in the run, \
+                 or not a fluid particle"
+            ));
+        }
+    }
+    for i in 0..ps.len() {
         let id = ps.id[i];
         let Some(&j) = of_id.get(id as usize).filter(|&&j| j < reference.len()) else {
             return Err(format!("particle id {id} is not one this case builds"));
@@ -721,6 +789,7 @@ fn table_in(
 mod tests {
     use super::*;
     use crate::build::build;
+    use crate::exclusion::Exclusion;
     use crate::recorders::recorders;
     use proptest::prelude::*;
     use serde_json::Value;
@@ -756,7 +825,8 @@ mod tests {
     }
 
     /// The tank case and a checkpoint of it at t = 4 ms: the built particles in reverse
-    /// order (a run's are in cell order), the recorders' tables with a row holding a NaN.
+    /// order (a run's are in cell order) less two excluded ones, the recorders' tables with a
+    /// row holding a NaN.
     fn fixture() -> &'static Fixture {
         static F: OnceLock<Fixture> = OnceLock::new();
         F.get_or_init(|| {
@@ -766,6 +836,15 @@ mod tests {
             let mut ps = built.particles.clone();
             let order: Vec<u32> = (0..ps.len() as u32).rev().collect();
             ps.permute(&order, false);
+            // two fluid particles excluded: one below the bed, one out of the density band
+            let mut exclusion = Exclusion::new(&case, &built);
+            let fluid: Vec<usize> = (0..ps.len())
+                .filter(|&i| ps.kind[i] == Kind::Fluid)
+                .collect();
+            ps.z[fluid[3]] = -2.0;
+            ps.rho[fluid[8]] *= 1.4;
+            let keep = exclusion.scan(&ps, 0.003, 30).expect("two excluded");
+            ps.retain(&keep);
             let mut states: Vec<RecorderState> = recorders::<WendlandC2>(&case, &built)
                 .iter()
                 .map(|r| r.state())
@@ -788,6 +867,7 @@ mod tests {
                 next_vtu: 0.005,
                 vtu_index: 2,
                 recorders: states,
+                excluded: exclusion.table().clone(),
                 pvd_entries: vec![
                     (0.0, "vtu/particles_00000.vtu".into()),
                     (0.0025, "vtu/particles_00001.vtu".into()),
@@ -866,11 +946,16 @@ mod tests {
     /// The offset in the fixture's bytes of particle `i` of array `name`.
     fn offset_of(name: &str, i: usize) -> usize {
         let b = &fixture().bytes;
-        let n = fixture().reference.len();
+        let ids = fixture().reference.len();
+        let run = fixture().checkpoint.stepper.particles.len();
         let hl = u64::from_le_bytes(le8(&b[MAGIC.len() + 8..])) as usize;
         let mut at = PREAMBLE + hl;
         let mut found = None;
-        Particles::default().for_each_array(|a, _, array| {
+        Particles::default().for_each_array(|a, indexing, array| {
+            let n = match indexing {
+                Indexing::Position => run,
+                Indexing::Id => ids,
+            };
             let size = match array {
                 Array::F64(_) => 8,
                 Array::U8(_) | Array::Kind(_) => 1,
@@ -1008,27 +1093,97 @@ mod tests {
     #[test]
     fn a_particle_count_off_by_one_is_refused() {
         let n = fixture().reference.len();
-        for m in [n - 1, n + 1] {
+        let run = fixture().checkpoint.stepper.particles.len();
+        assert_eq!(run, n - 2);
+        for m in [run - 1, run + 1] {
             let b = with_header(|h| h["n"] = m.into());
-            assert_refused(&b, &format!("holds {m} particles, this case builds {n}"));
+            assert_refused(
+                &b,
+                &format!("holds {m} particles and 2 excluded, this case builds {n}"),
+            );
         }
+        let b = with_header(|h| h["ids"] = (n + 1).into());
+        assert_refused(
+            &b,
+            &format!("holds {} particle ids, this case builds {n}", n + 1),
+        );
         // one particle's bytes fewer, with the count to match
         let (sealed, unsealed) = modified(|c| {
             let p = &mut c.stepper.particles;
-            let m = p.len() - 1;
-            p.for_each_array_mut(|_, _, a| match a {
-                ArrayMut::F64(v) => v.truncate(m),
-                ArrayMut::U8(v) => v.truncate(m),
-                ArrayMut::U16(v) => v.truncate(m),
-                ArrayMut::U32(v) => v.truncate(m),
-                ArrayMut::Kind(v) => v.truncate(m),
-            });
+            let mut keep = vec![true; p.len()];
+            keep[0] = false;
+            p.retain(&keep);
         });
         assert_refused(
             &sealed,
-            &format!("holds {} particles, this case builds {n}", n - 1),
+            &format!(
+                "holds {} particles and 2 excluded, this case builds {n}",
+                run - 1
+            ),
         );
         assert_refused(&unsealed, "checksum mismatch");
+    }
+
+    #[test]
+    fn a_table_of_excluded_particles_that_does_not_fit_is_refused() {
+        let f = fixture();
+        let excluded: Vec<f64> = f.checkpoint.excluded.rows().iter().map(|r| r[2]).collect();
+        assert_eq!(excluded.len(), 2);
+        // an excluded id that is still in the run
+        let in_run = f64::from(f.checkpoint.stepper.particles.id[0]);
+        let with_rows = |rows: Vec<Vec<f64>>| {
+            modified(move |c| {
+                let mut t = CsvTable::new(&crate::exclusion::EXCLUDED_HEADER);
+                for r in rows {
+                    t.push(r);
+                }
+                c.excluded = t;
+            })
+            .0
+        };
+        let row = |id: f64| {
+            let mut r = f.checkpoint.excluded.rows()[0].clone();
+            r[2] = id;
+            r
+        };
+        for (rows, expected) in [
+            (vec![row(excluded[0]), row(in_run)], "excluded particle id"),
+            (vec![row(excluded[0]), row(excluded[0])], "repeated"),
+            (vec![row(excluded[0]), row(1e9)], "out of range"),
+            (vec![row(excluded[0]), row(0.5)], "excluded particle id 0.5"),
+            (vec![row(excluded[0])], "holds"),
+        ] {
+            assert_refused(&with_rows(rows), expected);
+        }
+        // a boundary particle cannot have been excluded
+        let wall = (0..f.reference.len())
+            .find(|&j| f.reference.kind[j] == Kind::Boundary)
+            .unwrap();
+        let wall_id = f64::from(f.reference.id[wall]);
+        let (sealed, _) = modified(move |c| {
+            let p = &mut c.stepper.particles;
+            let i = (0..p.len())
+                .find(|&i| f64::from(p.id[i]) == wall_id)
+                .unwrap();
+            let mut keep = vec![true; p.len()];
+            keep[i] = false;
+            p.retain(&keep);
+            let mut r = c.excluded.rows()[0].clone();
+            r[2] = wall_id;
+            c.excluded.push(r);
+        });
+        assert_refused(&sealed, "not a fluid particle");
+        // and the table's columns are this version's
+        let (sealed, _) = modified(|c| {
+            let mut renamed = crate::exclusion::EXCLUDED_HEADER;
+            renamed[4] = "why";
+            let mut t = CsvTable::new(&renamed);
+            for r in c.excluded.rows() {
+                t.push(r.clone());
+            }
+            c.excluded = t;
+        });
+        assert_refused(&sealed, "its table of excluded particles has the columns");
     }
 
     #[test]
@@ -1167,14 +1322,14 @@ mod tests {
         // a case hash that does not match the case (a writer's bug)
         let b = with_header(|h| h["case_hash"] = "0123456789abcdef".into());
         assert_refused(&b, "case hash 0123456789abcdef in the checkpoint");
-        let b = with_header(|h| h["format"] = 5.into());
-        assert_refused(&b, "its header says format 5");
+        let b = with_header(|h| h["format"] = 6.into());
+        assert_refused(&b, "its header says format 6");
         let b = with_header(|h| h["arrays"][0] = "y".into());
         assert_refused(&b, "holds the arrays");
         // the previous format
-        let mut v2 = b"BOOMSPH-CHECKPOINT-3\n".to_vec();
+        let mut v2 = b"BOOMSPH-CHECKPOINT-4\n".to_vec();
         v2.extend_from_slice(&f.bytes[MAGIC.len()..]);
-        assert_refused(&v2, "format version 3; this boomsph reads version 4");
+        assert_refused(&v2, "format version 4; this boomsph reads version 5");
         assert_refused(b"Case(name: \"x\")", "not a boomsph checkpoint");
         assert_refused(&[0xff; 100], "not a boomsph checkpoint");
     }

@@ -103,19 +103,29 @@ pub enum SimError {
         /// Its speed (m/s).
         speed: f64,
     },
-    /// A fluid particle's density left the band [`crate::run::DENSITY_BAND`] of its phase's
-    /// reference density: the flow is compressed (or torn) far beyond what weak
-    /// compressibility allows, so the result would be wrong; the run stopped with the tables
-    /// of the last good sample written.
+    /// More fluid particles were excluded ([`crate::exclusion`]) than the case's
+    /// `exclusion.max_share` allows: the fluid leaks through a wall, or the flow is
+    /// compressed far beyond weak compressibility; the run stopped with `excluded.csv` and
+    /// the tables of the last good sample written.
     #[error(
-        "the density left its band at t = {t:.6} s (step {step}): fluid particle {id} (phase {phase}) at (x, z) = ({x:.6}, {z:.6}) m has rho/rho0 = {ratio:.4}, outside [{lo}, {hi}] (the flow is compressed far beyond weak compressibility: raise the sound speed or lower the CFL number); the outputs up to the last good sample are written"
+        "{count} of {fluid} fluid particles ({share:.2} %) were excluded by t = {t:.6} s (step {step}), more than exclusion.max_share = {limit} % allows ({causes}); the last, fluid particle {id} (phase {phase}) at (x, z) = ({x:.6}, {z:.6}) m, {why}; excluded.csv lists them all with their last state, and the outputs up to the last good sample are written"
     )]
-    DensityOutOfBand {
+    TooManyExcluded {
         /// Simulated time after the step (s).
         t: f64,
         /// Steps done.
         step: u64,
-        /// The particle's id.
+        /// Fluid particles excluded.
+        count: usize,
+        /// Fluid particles the case built.
+        fluid: usize,
+        /// `count` over `fluid` (%).
+        share: f64,
+        /// `exclusion.max_share` (%).
+        limit: f64,
+        /// How many for each cause, in words.
+        causes: String,
+        /// The last excluded particle's id.
         id: u32,
         /// Its phase.
         phase: u8,
@@ -123,12 +133,8 @@ pub enum SimError {
         x: f64,
         /// Its position (m).
         z: f64,
-        /// Its density over its phase's reference density.
-        ratio: f64,
-        /// The band's lower end (ρ/ρ0).
-        lo: f64,
-        /// The band's upper end (ρ/ρ0).
-        hi: f64,
+        /// Why it was excluded, in words.
+        why: String,
     },
     /// The thread pool could not be built.
     #[error("building the thread pool")]

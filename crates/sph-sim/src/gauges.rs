@@ -492,7 +492,7 @@ pub fn body_row(ps: &Particles, built: &Built, t: f64, floating: &[FloatingRecor
         return row;
     }
     // position of each particle id in the (sorted) arrays
-    let mut at = vec![0usize; ps.len()];
+    let mut at = vec![0usize; ps.id_count()];
     for (i, &id) in ps.id.iter().enumerate() {
         at[id as usize] = i;
     }

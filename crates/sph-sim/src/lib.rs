@@ -14,6 +14,7 @@
 pub mod build;
 pub mod checkpoint;
 pub mod error;
+pub mod exclusion;
 pub mod gauges;
 pub mod output;
 pub mod phase_diagnostics;

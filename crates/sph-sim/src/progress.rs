@@ -14,6 +14,8 @@ pub struct ProgressInfo {
     pub steps_per_s: f64,
     /// The last Δt (s).
     pub dt: f64,
+    /// Fluid particles excluded so far ([`crate::exclusion`]).
+    pub excluded: usize,
 }
 
 /// Receives a run's progress about five times a wall second, and once at the end.

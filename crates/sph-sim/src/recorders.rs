@@ -48,6 +48,8 @@ pub struct At<'a, K: Kernel> {
     pub last_dt: f64,
     /// The floating bodies' states and loads.
     pub floating: &'a [FloatingRecord],
+    /// Fluid particles excluded so far ([`crate::exclusion`]).
+    pub excluded: usize,
 }
 
 /// What a recorder keeps in a checkpoint: its table so far and any other state (as byte
@@ -120,17 +122,18 @@ fn table_of(header: &[String]) -> CsvTable {
 }
 
 /// `diagnostics.csv`: t, step, Δt, kinetic energy, max speed, fluid outside the walls' box,
-/// the range of ρ/ρ0 and of the fluid pressure.
+/// the fluid particles excluded so far, the range of ρ/ρ0 and of the fluid pressure.
 pub struct Diagnostics(CsvTable);
 
 /// Columns of `diagnostics.csv`.
-pub const DIAGNOSTICS_HEADER: [&str; 10] = [
+pub const DIAGNOSTICS_HEADER: [&str; 11] = [
     "t",
     "step",
     "dt",
     "kinetic_energy",
     "max_speed",
     "fluid_outside",
+    "excluded",
     "min_rho_ratio",
     "max_rho_ratio",
     "min_fluid_pressure",
@@ -206,6 +209,7 @@ fn diag_row<K: Kernel>(at: &At<K>) -> Vec<f64> {
         ke,
         vmax,
         outside as f64,
+        at.excluded as f64,
         if rmin.is_finite() { rmin } else { 1.0 },
         if rmax > 0.0 { rmax } else { 1.0 },
         if pmin.is_finite() { pmin } else { 0.0 },

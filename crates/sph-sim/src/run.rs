@@ -8,6 +8,7 @@ use super::gauges::oil_profile;
 use super::probes::ProbeIndex;
 use super::recorders::{recorders, At, Recorder};
 use crate::error::{io_at, Result, SimError};
+use crate::exclusion::{Exclusion, EXCLUDED_FILE};
 use crate::output::atomic::remove_stale_temporaries;
 use crate::output::csv::CsvTable;
 use crate::output::summary::{peak_memory_bytes, Summary};
@@ -140,6 +141,8 @@ struct Run<'a, K: Kernel, S: Stepper> {
     kernel: K,
     solver: S,
     recorders: Vec<Box<dyn Recorder<K>>>,
+    /// The fluid particles taken out of the run so far.
+    exclusion: Exclusion,
     sched: Schedule,
     pvd: Pvd,
     ckpt_path: PathBuf,
@@ -170,6 +173,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             threads,
             kernel: K::new(built.params.h),
             recorders: recorders(case, &built),
+            exclusion: Exclusion::new(case, &built),
             solver,
             sched: Schedule {
                 next_diag: 0.0,
@@ -237,6 +241,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             }
         }
         self.solver.restore(c.stepper);
+        self.exclusion.restore(c.excluded);
         self.sched.next_diag = c.next_diag;
         self.sched.next_vtu = c.next_vtu;
         self.sched.vtu_index = c.vtu_index;
@@ -266,6 +271,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             next_vtu: self.sched.next_vtu,
             vtu_index: self.sched.vtu_index,
             recorders: self.recorders.iter().map(|r| r.state()).collect(),
+            excluded: self.exclusion.table().clone(),
             pvd_entries: self.pvd.entries().to_vec(),
         }
     }
@@ -296,10 +302,15 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             }
             let dt = self.solver.step(&self.built.motion);
             let dt_first = *self.dt_first.get_or_insert(dt);
-            if let Some(e) = first_non_finite(&self.solver)
-                .or_else(|| out_of_band(&self.solver, &self.built.params))
-                .or_else(|| collapsed(&self.solver, dt, dt_first))
-            {
+            let mut stop = first_non_finite(&self.solver);
+            if stop.is_none() {
+                let (t, step) = (self.solver.time(), self.solver.steps());
+                if let Some(keep) = self.exclusion.scan(self.solver.particles(), t, step) {
+                    self.solver.retain(&keep);
+                    stop = self.exclusion.over_limit(t, step);
+                }
+            }
+            if let Some(e) = stop.or_else(|| collapsed(&self.solver, dt, dt_first)) {
                 // the recorders hold the rows of the last good sample
                 self.write_tables()?;
                 return Err(e);
@@ -312,6 +323,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                     steps: s.steps(),
                     steps_per_s: (s.steps() - steps0) as f64 / start.elapsed().as_secs_f64(),
                     dt: s.last_dt(),
+                    excluded: self.exclusion.count(),
                 });
                 last_report = Instant::now();
             }
@@ -347,6 +359,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             steps: s.steps(),
             last_dt: s.last_dt(),
             floating: &floating,
+            excluded: self.exclusion.count(),
         };
         for r in &mut self.recorders {
             r.sample(&at);
@@ -379,13 +392,17 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         Ok(())
     }
 
-    /// Every recorder's file that is written.
+    /// Every recorder's file that is written, and `excluded.csv`.
     fn write_tables(&self) -> Result<()> {
         for r in self.recorders.iter().filter(|r| r.written()) {
             let path = self.opts.out_dir.join(r.file());
             r.table().write(&path).map_err(io_at("writing", &path))?;
         }
-        Ok(())
+        let path = self.opts.out_dir.join(EXCLUDED_FILE);
+        self.exclusion
+            .table()
+            .write(&path)
+            .map_err(io_at("writing", &path))
     }
 
     /// The final tables, `summary.json`, `oil_profile.csv`; the checkpoint is removed.
@@ -395,6 +412,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         let s = &self.solver;
         let n_total = s.particles().len();
         let n_fluid = s.particles().n_fluid();
+        let excluded = self.exclusion.summary();
         let rate = |n: usize| {
             if wall > 0.0 {
                 n as f64 * steps as f64 / wall
@@ -416,6 +434,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             fluid_particle_steps_per_s: rate(n_fluid),
             peak_memory_bytes: peak_memory_bytes(),
             bytes_per_particle: s.bytes_per_particle(),
+            excluded,
             extra: Default::default(),
         };
         let path = out.join("summary.json");
@@ -493,31 +512,7 @@ fn collapsed<S: Stepper>(s: &S, dt: f64, dt_first: f64) -> Option<SimError> {
     })
 }
 
-/// The band of ρ/ρ0 a fluid particle's density must stay in (the default of DualSPHysics's
-/// `RhopOutMin`/`RhopOutMax` for water, 700–1300 kg/m³): weakly compressible flow keeps it
-/// within a few per cent (the validation cases stay within 0.89–1.07).
-pub const DENSITY_BAND: (f64, f64) = (0.7, 1.3);
-
-/// The first fluid particle (in array order) whose density is outside [`DENSITY_BAND`] of
-/// its phase's reference density, as the error that stops the run.
-fn out_of_band<S: Stepper>(s: &S, params: &sph_physics::Params) -> Option<SimError> {
-    let ps = s.particles();
-    let (lo, hi) = DENSITY_BAND;
-    let ratio = |i: usize| ps.rho[i] / params.phases[ps.phase[i] as usize].eos.rho0;
-    let i = (0..ps.len())
-        .find(|&i| ps.kind[i] == sph_physics::Kind::Fluid && !(lo..=hi).contains(&ratio(i)))?;
-    Some(SimError::DensityOutOfBand {
-        t: s.time(),
-        step: s.steps(),
-        id: ps.id[i],
-        phase: ps.phase[i],
-        x: ps.x[i],
-        z: ps.z[i],
-        ratio: ratio(i),
-        lo,
-        hi,
-    })
-}
+pub use crate::exclusion::DENSITY_BAND;
 
 /// The first particle (in array order) whose position, velocity, density or pressure is not
 /// finite, as the error that stops the run.
@@ -643,37 +638,99 @@ mod tests {
         (Solver::new(ps, params.clone(), built.limit), params)
     }
 
+    /// Runs the tank with `edit` applied to its particles first, `exclusion.max_share` at
+    /// `share`, into a fresh folder.
+    fn run_edited(
+        share: f64,
+        edit: impl Fn(&mut Particles) + Send + Sync,
+        dir: &str,
+    ) -> (Result<RunReport>, PathBuf) {
+        let mut case =
+            parse_case_str(TANK, Path::new("guards.ron")).unwrap_or_else(|e| panic!("{e}"));
+        case.exclusion.max_share = share;
+        let out = std::env::temp_dir().join(format!("boomsph-run-{dir}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let mut opts = RunOptions::new(&out);
+        opts.threads = Some(1);
+        opts.write_vtu = false;
+        let r = run_with_stepper(
+            &case,
+            &opts,
+            |b| {
+                let mut ps = b.particles.clone();
+                edit(&mut ps);
+                Solver::<WendlandC2>::new(ps, b.params.clone(), b.limit)
+            },
+            &mut |_| {},
+            &mut NoProgress,
+        );
+        (r, out)
+    }
+
+    /// The ids of `ps`'s last fluid particle and its first.
+    fn two_fluid_ids(ps: &Particles) -> (usize, usize) {
+        let first = (0..ps.len()).find(|&i| ps.kind[i] == Kind::Fluid).unwrap();
+        let last = (0..ps.len()).rfind(|&i| ps.kind[i] == Kind::Fluid).unwrap();
+        (first, last)
+    }
+
     #[test]
-    fn a_fluid_density_outside_the_band_stops_the_run_naming_the_particle() {
-        let (s, params) = tank(|_| {});
-        assert!(out_of_band(&s, &params).is_none());
-        for (factor, side) in [(1.31, "above"), (0.69, "below")] {
-            let mut edited = u32::MAX;
-            let (s, params) = tank(|ps| {
-                let k = (0..ps.len()).rfind(|&i| ps.kind[i] == Kind::Fluid).unwrap();
-                ps.rho[k] *= factor;
-                edited = ps.id[k];
-            });
-            match out_of_band(&s, &params) {
-                Some(SimError::DensityOutOfBand { id, ratio, .. }) => {
-                    assert_eq!(id, edited, "{side}");
-                    let ps = s.particles();
-                    let i = (0..ps.len()).find(|&i| ps.id[i] == id).unwrap();
-                    assert_eq!(ratio, ps.rho[i] / 1000.0, "{side}");
-                    assert!(
-                        !(DENSITY_BAND.0..=DENSITY_BAND.1).contains(&ratio),
-                        "{side}"
-                    );
-                }
-                e => panic!("{side}: {e:?}"),
-            }
+    fn fluid_out_of_the_band_or_the_domain_is_excluded_and_the_run_goes_on() {
+        let edit = |ps: &mut Particles| {
+            let (a, b) = two_fluid_ids(ps);
+            ps.rho[a] *= 1.35;
+            ps.z[b] = -3.0;
+            // a boundary particle's density is not the exclusion's business
+            let w = (0..ps.len()).find(|&i| ps.kind[i] != Kind::Fluid).unwrap();
+            ps.rho[w] *= 1.5;
+        };
+        let (r, out) = run_edited(0.05, edit, "excluded");
+        let r = r.unwrap_or_else(|e| panic!("{e}"));
+        let built = build(&parse_case_str(TANK, Path::new("g.ron")).unwrap());
+        let mut ps = built.particles.clone();
+        edit(&mut ps);
+        let (a, b) = two_fluid_ids(&ps);
+        let table = crate::output::CsvTable::read(&out.join(EXCLUDED_FILE)).unwrap();
+        let ids = table.column("id").unwrap();
+        let causes = table.column("cause").unwrap();
+        assert_eq!(ids.len(), 2, "{:?}", table.rows());
+        assert_eq!(table.column("step").unwrap(), [1.0, 1.0]);
+        for (id, cause) in [(ps.id[a], 2.0), (ps.id[b], 1.0)] {
+            let k = ids
+                .iter()
+                .position(|&v| v == f64::from(id))
+                .expect("listed");
+            assert_eq!(causes[k], cause);
         }
-        // a boundary particle's density is not the fluid's to check
-        let (s, params) = tank(|ps| {
-            let b = (0..ps.len()).find(|&i| ps.kind[i] != Kind::Fluid).unwrap();
-            ps.rho[b] *= 2.0;
-        });
-        assert!(out_of_band(&s, &params).is_none());
+        assert_eq!(r.summary.fluid_particles, built.particles.n_fluid() - 2);
+        assert_eq!(r.summary.excluded.particles, 2);
+        assert_eq!(r.summary.excluded.phases[0].density, 1);
+        assert_eq!(r.summary.excluded.phases[0].left_domain, 1);
+        let outside = r.diagnostics.column("excluded").unwrap();
+        assert_eq!((outside[0], *outside.last().unwrap()), (0.0, 2.0));
+        let _ = std::fs::remove_dir_all(&out);
+    }
+
+    #[test]
+    fn more_excluded_than_the_share_stops_the_run_with_the_tables_written() {
+        let (r, out) = run_edited(
+            0.0,
+            |ps: &mut Particles| {
+                let (a, _) = two_fluid_ids(ps);
+                ps.rho[a] *= 0.6;
+            },
+            "too-many",
+        );
+        match r {
+            Err(SimError::TooManyExcluded {
+                count: 1, step: 1, ..
+            }) => {}
+            other => panic!("{other:?}"),
+        }
+        assert!(out.join(EXCLUDED_FILE).is_file());
+        assert!(out.join("diagnostics.csv").is_file());
+        assert!(!out.join("summary.json").exists());
+        let _ = std::fs::remove_dir_all(&out);
     }
 
     #[test]

@@ -420,15 +420,16 @@ fn run_one(vc: &ValidationCase, req: &Request, root: &Path) -> Result<(bool, Str
         if leaks.is_empty() {
             String::new()
         } else {
-            format!("  [fluid left the walls: {}]", leaks.len())
+            format!("  [fluid left the walls or was excluded: {}]", leaks.len())
         }
     );
     Ok((ok, line))
 }
 
 /// What the runs of a case say of fluid outside the walls' box (`fluid_outside` of
-/// `diagnostics.csv`): one sentence per run that had any, for the report and the summary
-/// line. A run is `run` or, for a case of several runs, each sub-folder of `dir`.
+/// `diagnostics.csv`) and of fluid excluded (its `excluded`, [`sph_sim::exclusion`]): one
+/// sentence per run that had any, for the report and the summary line. A run is `run` or, for
+/// a case of several runs, each sub-folder of `dir`.
 fn leaks(run: &Path, dir: &Path) -> Vec<String> {
     let mut runs = vec![run.to_path_buf()];
     if !run.join("diagnostics.csv").is_file() {
@@ -448,27 +449,42 @@ fn leaks(run: &Path, dir: &Path) -> Vec<String> {
         let Ok(table) = sph_sim::output::CsvTable::read(&r.join("diagnostics.csv")) else {
             continue;
         };
-        let (Some(t), Some(n)) = (table.column("t"), table.column("fluid_outside")) else {
+        let Some(t) = table.column("t") else {
             continue;
         };
-        let Some(first) = n.iter().position(|&v| v > 0.0) else {
-            continue;
-        };
-        let most = n.iter().cloned().fold(0.0, f64::max);
-        let fluid = std::fs::read_to_string(r.join("summary.json"))
+        let name = r.file_name().and_then(|s| s.to_str()).unwrap_or("run");
+        let summary = std::fs::read_to_string(r.join("summary.json"))
             .ok()
-            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-            .and_then(|v| v["fluid_particles"].as_f64());
-        let share = fluid.map_or(String::new(), |f| {
-            format!(" ({:.2} % of the fluid)", 100.0 * most / f)
+            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok());
+        let fluid = summary.as_ref().and_then(|v| {
+            Some(
+                v["fluid_particles"].as_f64()? + v["excluded"]["particles"].as_f64().unwrap_or(0.0),
+            )
         });
-        out.push(format!(
-            "{}: fluid particles left the walls' box: first at t = {:.2} s, at most {most}{share}, \
-             {} at the end (diagnostics.csv, `fluid_outside`)",
-            r.file_name().and_then(|s| s.to_str()).unwrap_or("run"),
-            t[first],
-            n.last().copied().unwrap_or(0.0)
-        ));
+        let share = |n: f64| {
+            fluid.map_or(String::new(), |f| {
+                format!(" ({:.2} % of the fluid)", 100.0 * n / f)
+            })
+        };
+        for (column, what) in [
+            ("fluid_outside", "fluid particles left the walls' box"),
+            ("excluded", "fluid particles were excluded"),
+        ] {
+            let Some(n) = table.column(column) else {
+                continue;
+            };
+            let Some(first) = n.iter().position(|&v| v > 0.0) else {
+                continue;
+            };
+            let most = n.iter().cloned().fold(0.0, f64::max);
+            out.push(format!(
+                "{name}: {what}: first at t = {:.2} s, at most {most}{}, {} at the end \
+                 (diagnostics.csv, `{column}`)",
+                t[first],
+                share(most),
+                n.last().copied().unwrap_or(0.0)
+            ));
+        }
     }
     out
 }
@@ -625,6 +641,24 @@ mod tests {
             l[0].contains("t = 1.50 s")
                 && l[0].contains("at most 4 (0.50 %")
                 && l[0].contains("2 at the end"),
+            "{l:?}"
+        );
+        // excluded particles: their share of the fluid built (those in the run and those out)
+        std::fs::write(
+            run.join("summary.json"),
+            r#"{"fluid_particles": 790, "excluded": {"particles": 10}}"#,
+        )
+        .unwrap();
+        std::fs::write(
+            run.join("diagnostics.csv"),
+            "t,fluid_outside,excluded\n0,0,0\n1,0,3\n2,0,10\n",
+        )
+        .unwrap();
+        let l = leaks(&run, &dir);
+        assert_eq!(l.len(), 1, "{l:?}");
+        assert!(
+            l[0].contains("were excluded: first at t = 1.00 s, at most 10 (1.25 %")
+                && l[0].contains("`excluded`"),
             "{l:?}"
         );
         std::fs::remove_dir_all(&dir).unwrap();

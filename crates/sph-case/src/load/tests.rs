@@ -281,6 +281,7 @@ fn the_documented_example_is_valid() {
     assert_eq!(c.time.cfl, 0.2);
     assert_eq!(c.output.vtu_interval, Some(0.02));
     assert_eq!(c.output.checkpoint_wall_s, None);
+    assert_eq!(c.exclusion, Exclusion::default());
 }
 
 /// Every settable field is in the reference tables of `docs/case-format.md`.

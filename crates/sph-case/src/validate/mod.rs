@@ -101,6 +101,17 @@ fn check_case(c: &mut Checker, case: &Case) {
             ),
         );
     }
+    let share = case.exclusion.max_share;
+    if !(share.is_finite() && (0.0..=1.0).contains(&share)) {
+        c.err(
+            "exclusion.max_share",
+            format!(
+                "expected the share of fluid particles a run may exclude, 0 to 1 (0.01 is 1 %), \
+                 found {}",
+                num(share)
+            ),
+        );
+    }
     let g = case.gravity;
     let ok = c.finite("gravity.0", g.0, "a finite gravity component gx (m/s²)")
         & c.finite("gravity.1", g.1, "a finite gravity component gz (m/s²)");

@@ -90,6 +90,7 @@ fn dam() -> Case {
             }],
             ..Default::default()
         },
+        exclusion: Exclusion::default(),
     }
 }
 
@@ -331,6 +332,23 @@ fn gravity_must_be_finite() {
     assert!(one(&c, "gravity.0").contains("found NaN"));
     c.gravity = (0.0, f64::NEG_INFINITY);
     assert!(one(&c, "gravity.1").contains("found -inf"));
+}
+
+#[test]
+fn the_excluded_share_is_a_share() {
+    let mut c = dam();
+    for ok in [0.0, 0.01, 1.0] {
+        c.exclusion.max_share = ok;
+        assert_eq!(validate(&c), vec![], "{ok}");
+    }
+    for (bad, found) in [
+        (-0.1, "found -0.1"),
+        (1.5, "found 1.5"),
+        (f64::NAN, "found NaN"),
+    ] {
+        c.exclusion.max_share = bad;
+        assert!(one(&c, "exclusion.max_share").contains(found), "{bad}");
+    }
 }
 
 #[test]

@@ -37,9 +37,43 @@ pub struct Summary {
     pub peak_memory_bytes: Option<u64>,
     /// `peak_memory_bytes / particles`, or 0 if unknown.
     pub bytes_per_particle: f64,
+    /// The fluid particles taken out of the run ([`crate::exclusion`]), per phase with their
+    /// mass.
+    #[serde(default)]
+    pub excluded: ExcludedSummary,
     /// Free-form additional entries (case-specific diagnostics).
     #[serde(default)]
     pub extra: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Excluded particles of one phase, for `summary.json` ([`crate::exclusion`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PhaseExcluded {
+    /// The phase's name.
+    pub phase: String,
+    /// Particles excluded.
+    pub particles: usize,
+    /// Of them, those that left the domain.
+    pub left_domain: usize,
+    /// Of them, those whose density left the band.
+    pub density: usize,
+    /// Their mass (kg per metre of depth).
+    pub mass: f64,
+    /// Their share of the phase's mass (0 to 1).
+    pub mass_share: f64,
+}
+
+/// The excluded particles of a run, for `summary.json`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ExcludedSummary {
+    /// Fluid particles excluded, all phases.
+    pub particles: usize,
+    /// Their share of the fluid particles the case built (0 to 1).
+    pub share: f64,
+    /// The share that stops a run (`exclusion.max_share`).
+    pub max_share: f64,
+    /// Per phase (every phase of the case, in its order).
+    pub phases: Vec<PhaseExcluded>,
 }
 
 impl Summary {
@@ -105,6 +139,7 @@ mod tests {
             fluid_particle_steps_per_s: 400000.0,
             peak_memory_bytes: Some(12_345_678),
             bytes_per_particle: 10288.065,
+            excluded: Default::default(),
             extra,
         }
     }
