@@ -370,7 +370,7 @@ fn a_diverging_run_exits_3_naming_the_particle_and_keeps_finite_tables() {
         !lower.contains("nan") && !lower.contains("inf"),
         "a non-finite value reached diagnostics.csv: {diag}"
     );
-    assert!(!out_dir.join("summary.json").exists());
+    assert_stopped_summary(&out_dir, &out);
 }
 
 #[test]
@@ -517,6 +517,18 @@ fn a_corrupt_or_mismatched_checkpoint_exits_2_with_the_reason() {
     assert!(!path.exists());
 }
 
+/// A run that stopped (exit 3) writes `summary.json` with the reason: the message it printed.
+fn assert_stopped_summary(out_dir: &std::path::Path, out: &std::process::Output) {
+    let text = std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json");
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let reason = summary["stopped"].as_str().expect("a `stopped` reason");
+    assert!(
+        !reason.is_empty() && err.contains(reason),
+        "{reason} vs {err}"
+    );
+}
+
 #[test]
 fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
     // the dam break at CFL 1: its density leaves the band within 0.05 s, and more than 1 % of
@@ -557,7 +569,65 @@ fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
     }
     let excluded = std::fs::read_to_string(out_dir.join("excluded.csv")).unwrap();
     assert!(excluded.lines().count() >= 2, "{excluded}");
-    assert!(!out_dir.join("summary.json").exists());
+    assert_stopped_summary(&out_dir, &out);
+}
+
+#[test]
+fn fluid_through_a_missing_wall_is_excluded_and_stops_the_run_at_one_percent() {
+    // the dam break's tank cut down to a floor 8 cm long: the water runs off its end and
+    // falls (issue 15: it used to fall to z = -40 m, counted in one CSV column, exit 0)
+    let dir = Scratch::new("cli-missing-wall");
+    let out_dir = dir.join("out");
+    let run = |share: &str| {
+        sph([
+            "run",
+            &case_path("dam-break.ron").display().to_string(),
+            "--quiet",
+            "--no-vtu",
+            "--out",
+            &out_dir.display().to_string(),
+            "--set",
+            "geometry.walls.0=Polyline(points: [(0.0, 0.2286), (0.0, 0.0), (0.08, 0.0)])",
+            "--set",
+            "fluid.dx=0.004",
+            "--set",
+            "time.end=0.15",
+            "--set",
+            &format!("exclusion.max_share={share}"),
+        ])
+    };
+    let out = run("0.01");
+    assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    for word in [
+        "were excluded",
+        "more than exclusion.max_share = 1 %",
+        "left the domain",
+        "0 density out of the band",
+        "went through a wall or past its end",
+        "excluded.csv",
+    ] {
+        assert!(err.contains(word), "`{word}` missing from: {err}");
+    }
+    let table = std::fs::read_to_string(out_dir.join("excluded.csv")).unwrap();
+    // 406 fluid particles: the fifth excluded stops the run
+    assert!(table.lines().count() > 5, "{table}");
+    assert_stopped_summary(&out_dir, &out);
+    // allowed to lose them all, the run finishes and says how many it excluded
+    let out = run("1.0");
+    assert!(out.status.success(), "{}", describe(&out));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        said.contains("excluded (") && said.contains("excluded.csv"),
+        "{said}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        summary["excluded"]["particles"].as_u64().unwrap() > 20,
+        "{summary}"
+    );
 }
 
 #[test]

@@ -48,6 +48,14 @@ pub enum SimError {
         /// The output folder.
         dir: PathBuf,
     },
+    /// A run's output folder whose `summary.json` says that the run stopped before its end.
+    #[error("the run in {} stopped before its end: {reason}", dir.display())]
+    Stopped {
+        /// The output folder.
+        dir: PathBuf,
+        /// Why (its `summary.json`'s `stopped`).
+        reason: String,
+    },
     /// A particle's state became non-finite: the run stopped after the step that made it,
     /// with the tables of the last good sample written.
     #[error(

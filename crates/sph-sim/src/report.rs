@@ -37,7 +37,8 @@ impl RunReport {
     /// # Errors
     ///
     /// No `summary.json` in `dir` (the run did not finish: `sph run --restart` continues it),
-    /// or a file that cannot be read or parsed.
+    /// one that says the run stopped before its end ([`SimError::Stopped`]), or a file that
+    /// cannot be read or parsed.
     pub fn read(dir: &Path) -> Result<RunReport> {
         let summary_path = dir.join("summary.json");
         if !summary_path.exists() {
@@ -51,6 +52,12 @@ impl RunReport {
             path: summary_path.clone(),
             source,
         })?;
+        if let Some(reason) = &summary.stopped {
+            return Err(SimError::Stopped {
+                dir: dir.to_path_buf(),
+                reason: reason.clone(),
+            });
+        }
         let table = |name: &str| -> Result<CsvTable> {
             let path = dir.join(name);
             if path.exists() {

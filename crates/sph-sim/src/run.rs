@@ -311,8 +311,16 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                 }
             }
             if let Some(e) = stop.or_else(|| collapsed(&self.solver, dt, dt_first)) {
-                // the recorders hold the rows of the last good sample
+                // the recorders hold the rows of the last good sample; the summary says why
+                // the run stopped (the checkpoint, if any, is the last good state's)
                 self.write_tables()?;
+                let summary = self.summary(
+                    start.elapsed().as_secs_f64(),
+                    self.solver.steps() - steps0,
+                    Some(e.to_string()),
+                );
+                let path = self.opts.out_dir.join("summary.json");
+                summary.write(&path).map_err(io_at("writing", &path))?;
                 return Err(e);
             }
             if last_report.elapsed().as_secs_f64() > 0.2 {
@@ -405,10 +413,9 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             .map_err(io_at("writing", &path))
     }
 
-    /// The final tables, `summary.json`, `oil_profile.csv`; the checkpoint is removed.
-    fn finish(&mut self, wall: f64, steps: u64) -> Result<RunReport> {
-        let out = &self.opts.out_dir;
-        self.write_tables()?;
+    /// The run's `summary.json` after `steps` steps in `wall` seconds; `stopped`: why it
+    /// stopped before its end, if it did.
+    fn summary(&self, wall: f64, steps: u64, stopped: Option<String>) -> Summary {
         let s = &self.solver;
         let n_total = s.particles().len();
         let n_fluid = s.particles().n_fluid();
@@ -420,7 +427,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                 0.0
             }
         };
-        let summary = Summary {
+        Summary {
             case: self.case.name.clone(),
             particles: n_total,
             fluid_particles: n_fluid,
@@ -435,10 +442,19 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             peak_memory_bytes: peak_memory_bytes(),
             bytes_per_particle: s.bytes_per_particle(),
             excluded,
+            stopped,
             extra: Default::default(),
-        };
+        }
+    }
+
+    /// The final tables, `summary.json`, `oil_profile.csv`; the checkpoint is removed.
+    fn finish(&mut self, wall: f64, steps: u64) -> Result<RunReport> {
+        let out = &self.opts.out_dir;
+        self.write_tables()?;
+        let summary = self.summary(wall, steps, None);
         let path = out.join("summary.json");
         summary.write(&path).map_err(io_at("writing", &path))?;
+        let s = &self.solver;
         write_oil_profile(out, s.particles(), &self.built)?;
         if self.ckpt_path.exists() {
             // the run finished: its checkpoint is no longer needed
@@ -470,7 +486,17 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
 /// Why `--restart` has nothing to continue in `out`: the run there finished (and removed its
 /// checkpoint), or never wrote one.
 fn no_checkpoint_reason(out: &Path, case: &Case) -> String {
-    if out.join("summary.json").is_file() {
+    let stopped = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
+        .and_then(|s| s.stopped);
+    if let Some(reason) = stopped {
+        format!(
+            "no checkpoint to continue from: the run in {} stopped before its end, before its \
+             first checkpoint ({reason}); run without --restart to run it again",
+            out.display()
+        )
+    } else if out.join("summary.json").is_file() {
         format!(
             "no checkpoint to continue from: the run in {} finished (its summary.json is there, \
              and a finished run removes its checkpoint); run without --restart to run it again",
@@ -729,7 +755,13 @@ mod tests {
         }
         assert!(out.join(EXCLUDED_FILE).is_file());
         assert!(out.join("diagnostics.csv").is_file());
-        assert!(!out.join("summary.json").exists());
+        // summary.json says why it stopped, and a stopped run does not read as finished
+        match RunReport::read(&out) {
+            Err(SimError::Stopped { reason, .. }) => {
+                assert!(reason.contains("were excluded"), "{reason}")
+            }
+            other => panic!("{:?}", other.map(|r| r.summary)),
+        }
         let _ = std::fs::remove_dir_all(&out);
     }
 

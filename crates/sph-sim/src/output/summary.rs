@@ -41,6 +41,12 @@ pub struct Summary {
     /// mass.
     #[serde(default)]
     pub excluded: ExcludedSummary,
+    /// Why the run stopped before its end (the error it stopped with: a divergence, too many
+    /// particles excluded, a collapsed time step), or `None` for a run that finished. A
+    /// stopped run's figures are those at the step that stopped it; its tables end at the
+    /// last good sample.
+    #[serde(default)]
+    pub stopped: Option<String>,
     /// Free-form additional entries (case-specific diagnostics).
     #[serde(default)]
     pub extra: serde_json::Map<String, serde_json::Value>,
@@ -140,6 +146,7 @@ mod tests {
             peak_memory_bytes: Some(12_345_678),
             bytes_per_particle: 10288.065,
             excluded: Default::default(),
+            stopped: None,
             extra,
         }
     }
