@@ -105,7 +105,7 @@ fn check_outline(c: &mut Checker, path: &str, pts: &[(f64, f64)], walls_box: Opt
         );
         return false;
     }
-    if let Some((a, b)) = crossing_edges(pts) {
+    if let Some((a, b)) = super::segments::crossing_edges(pts, true) {
         c.err(
             path,
             format!("expected a simple outline, found edge {a} crossing edge {b} (edge k joins point k to point k + 1)"),
@@ -113,31 +113,6 @@ fn check_outline(c: &mut Checker, path: &str, pts: &[(f64, f64)], walls_box: Opt
         return false;
     }
     true
-}
-
-/// The first pair of non-adjacent edges that cross.
-fn crossing_edges(p: &[(f64, f64)]) -> Option<(usize, usize)> {
-    let n = p.len();
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    for i in 0..n {
-        for j in i + 1..n {
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                continue;
-            }
-            let (a, b) = (p[i], p[(i + 1) % n]);
-            let (u, v) = (p[j], p[(j + 1) % n]);
-            let d1 = cross(a, b, u);
-            let d2 = cross(a, b, v);
-            let d3 = cross(u, v, a);
-            let d4 = cross(u, v, b);
-            if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
-                return Some((i, j));
-            }
-        }
-    }
-    None
 }
 
 /// A floating entry at `base` over `outline`.

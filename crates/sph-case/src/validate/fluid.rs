@@ -261,7 +261,7 @@ fn check_polygon(c: &mut Checker, path: &str, points: &[(f64, f64)]) -> bool {
         );
         return false;
     }
-    if let Some((i, j)) = crossing_edges(points) {
+    if let Some((i, j)) = super::segments::crossing_edges(points, true) {
         let n = points.len();
         c.err(
             path,
@@ -291,50 +291,6 @@ fn check_polygon(c: &mut Checker, path: &str, points: &[(f64, f64)]) -> bool {
         return false;
     }
     true
-}
-
-/// The first pair of non-adjacent edges (i, i+1), (j, j+1) of a closed polygon that touch or
-/// cross, if any.
-fn crossing_edges(p: &[(f64, f64)]) -> Option<(usize, usize)> {
-    let n = p.len();
-    let orient = |a: (f64, f64), b: (f64, f64), q: (f64, f64)| {
-        let v = (b.0 - a.0) * (q.1 - a.1) - (b.1 - a.1) * (q.0 - a.0);
-        if v > 0.0 {
-            1
-        } else if v < 0.0 {
-            -1
-        } else {
-            0
-        }
-    };
-    let on = |a: (f64, f64), b: (f64, f64), q: (f64, f64)| {
-        q.0 >= a.0.min(b.0) && q.0 <= a.0.max(b.0) && q.1 >= a.1.min(b.1) && q.1 <= a.1.max(b.1)
-    };
-    for i in 0..n {
-        let (a, b) = (p[i], p[(i + 1) % n]);
-        for j in i + 1..n {
-            // adjacent edges share a vertex
-            if j == i + 1 || (i == 0 && j == n - 1) {
-                continue;
-            }
-            let (c, d) = (p[j], p[(j + 1) % n]);
-            let (o1, o2, o3, o4) = (
-                orient(a, b, c),
-                orient(a, b, d),
-                orient(c, d, a),
-                orient(c, d, b),
-            );
-            let crosses = (o1 * o2 < 0 && o3 * o4 < 0)
-                || (o1 == 0 && on(a, b, c))
-                || (o2 == 0 && on(a, b, d))
-                || (o3 == 0 && on(c, d, a))
-                || (o4 == 0 && on(c, d, b));
-            if crosses {
-                return Some((i, j));
-            }
-        }
-    }
-    None
 }
 
 /// Each block of a valid `fluid` must hold at least one point of the fluid lattice

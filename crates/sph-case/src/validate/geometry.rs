@@ -50,8 +50,8 @@ fn check_tank(c: &mut Checker, base: &str, (x0, z0): (f64, f64), width: f64, hei
     a && b && w_ok && h_ok
 }
 
-/// A polyline wall at `base`: at least 2 finite points, no zero-length segment; returns
-/// whether it is valid.
+/// A polyline wall at `base`: at least 2 finite points, no zero-length segment, no point where
+/// it turns straight back, no two segments that cross or touch; returns whether it is valid.
 fn check_polyline(c: &mut Checker, base: &str, points: &[(f64, f64)]) -> bool {
     let mut ok = true;
     if points.len() < 2 {
@@ -80,5 +80,31 @@ fn check_polyline(c: &mut Checker, base: &str, points: &[(f64, f64)]) -> bool {
             ok = false;
         }
     }
-    ok
+    if !ok {
+        return false;
+    }
+    if let Some(k) = super::segments::fold_back(points) {
+        c.err(
+            format!("{base}.points.{}", k + 1),
+            format!(
+                "expected a polyline that does not turn back on itself, found it going back \
+                 along its own line at point {k} {}",
+                point(points[k])
+            ),
+        );
+        return false;
+    }
+    if let Some((i, j)) = super::segments::crossing_edges(points, false) {
+        c.err(
+            format!("{base}.points"),
+            format!(
+                "expected a polyline that does not cross or touch itself (its wall would have \
+                 fluid on both sides), found segment {i}–{} crossing segment {j}–{}",
+                i + 1,
+                j + 1
+            ),
+        );
+        return false;
+    }
+    true
 }

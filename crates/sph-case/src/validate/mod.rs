@@ -16,6 +16,7 @@ mod floating;
 mod fluid;
 mod geometry;
 mod physics;
+mod segments;
 
 #[cfg(test)]
 use bbox::rounded;

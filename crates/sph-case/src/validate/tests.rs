@@ -525,6 +525,28 @@ fn polyline_points() {
     };
     let m = one(&c, "geometry.walls.1.points.2");
     assert!(m.contains("(1.2, 0.1) twice in a row"), "{m}");
+    // crossing itself (issue 15: accepted before), folding back, and the straight and bent
+    // walls that stay valid
+    let line = |points: Vec<(f64, f64)>| Wall::Polyline {
+        points,
+        slip: Slip::NoSlip,
+    };
+    c.geometry.walls[1] = line(vec![(1.0, 0.0), (1.2, 0.1), (1.2, 0.0), (1.0, 0.1)]);
+    let m = one(&c, "geometry.walls.1.points");
+    assert!(m.contains("segment 0–1 crossing segment 2–3"), "{m}");
+    c.geometry.walls[1] = line(vec![(1.0, 0.05), (1.2, 0.05), (1.1, 0.05)]);
+    let m = one(&c, "geometry.walls.1.points.2");
+    assert!(
+        m.contains("turn back on itself") && m.contains("point 1 (1.2, 0.05)"),
+        "{m}"
+    );
+    for ok in [
+        vec![(1.0, 0.0), (1.1, 0.0), (1.2, 0.0)],
+        vec![(1.0, 0.0), (1.1, 0.08), (1.2, 0.0)],
+    ] {
+        c.geometry.walls[1] = line(ok);
+        assert_eq!(validate(&c), vec![]);
+    }
 }
 
 #[test]
