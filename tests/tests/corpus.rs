@@ -287,6 +287,10 @@ fn corpus() -> Vec<Input> {
         &["fluid.dx=[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["],
         &["fluid.dx=NaN"],
         &["gravity=(inf, 0)"],
+        &["geometry.walls.1=Polyline(points: [(0.2, 0.0), (0.4, 0.1), (0.4, 0.0), (0.2, 0.1)])"],
+        &["geometry.walls.1=Polyline(points: [(0.2, 0.05), (0.4, 0.05), (0.3, 0.05)])"],
+        &["exclusion.max_share=1.5"],
+        &["exclusion.max_share=NaN"],
     ] {
         v.push(set_input("dam-break.ron", sets, refused));
     }
