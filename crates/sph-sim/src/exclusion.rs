@@ -122,6 +122,8 @@ pub struct Exclusion {
     domain: Domain,
     /// ρ0 of each phase.
     rho0: Vec<f64>,
+    /// The band of each phase as densities (kg/m³): [`DENSITY_BAND`] times ρ0.
+    band: Vec<(f64, f64)>,
     names: Vec<String>,
     /// The mass of each phase as built (kg/m).
     phase_mass: Vec<f64>,
@@ -143,6 +145,9 @@ impl Exclusion {
         Exclusion {
             domain: Domain::of(built),
             rho0: built.params.phases.iter().map(|p| p.eos.rho0).collect(),
+            band: (built.params.phases.iter())
+                .map(|p| (DENSITY_BAND.0 * p.eos.rho0, DENSITY_BAND.1 * p.eos.rho0))
+                .collect(),
             names: case.fluid.phases.iter().map(|p| p.name.clone()).collect(),
             phase_mass,
             max_share: case.exclusion.max_share,
@@ -184,16 +189,31 @@ impl Exclusion {
         if !self.domain.contains(ps.x[i], ps.z[i]) {
             return Some(Cause::Domain);
         }
-        let (lo, hi) = DENSITY_BAND;
-        let ratio = ps.rho[i] / self.rho0[ps.phase[i] as usize];
-        (!(lo..=hi).contains(&ratio)).then_some(Cause::Density)
+        let (lo, hi) = self.band[ps.phase[i] as usize];
+        (!(lo..=hi).contains(&ps.rho[i])).then_some(Cause::Density)
+    }
+
+    /// Whether any particle of `ps` is to be excluded: one pass without a branch per
+    /// particle (the comparisons are combined bit by bit), the common case being none.
+    fn any(&self, ps: &Particles) -> bool {
+        let d = &self.domain;
+        let band = &self.band;
+        (ps.x.iter().zip(&ps.z))
+            .zip(ps.rho.iter().zip(&ps.phase).zip(&ps.kind))
+            .fold(false, |any, ((&x, &z), ((&rho, &phase), &kind))| {
+                let (lo, hi) = band.get(phase as usize).copied().unwrap_or((0.0, 0.0));
+                let inside = (x >= d.xmin) & (x <= d.xmax) & (z >= d.zmin) & (z <= d.zmax);
+                let in_band = (rho >= lo) & (rho <= hi);
+                any | ((kind == Kind::Fluid) & !(inside & in_band))
+            })
     }
 
     /// After a step at `t` (step `step`): the particles of `ps` to exclude, recorded in the
     /// table (in array order), as the flags of those to keep; `None` when there are none.
     pub fn scan(&mut self, ps: &Particles, t: f64, step: u64) -> Option<Vec<bool>> {
-        // almost every step excludes nothing: look for one before allocating
-        (0..ps.len()).find(|&i| self.cause(ps, i).is_some())?;
+        if !self.any(ps) {
+            return None;
+        }
         let mut keep = vec![true; ps.len()];
         for (i, k) in keep.iter_mut().enumerate() {
             let Some(cause) = self.cause(ps, i) else {
