@@ -352,17 +352,17 @@ fn a_diverging_run_exits_3_naming_the_particle_and_keeps_finite_tables() {
     let out_dir = dir.join("out");
     // a Tait exponent of 10^6 makes the first pressure fluctuations overflow
     let out = run_tiny(&out_dir, &["fluid.phases.0.gamma=1e6"], &[]);
-    assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
-    let err = String::from_utf8_lossy(&out.stderr);
-    for word in [
-        "diverged",
-        "particle",
-        "phase",
-        "(x, z)",
-        "last good sample",
-    ] {
-        assert!(err.contains(word), "`{word}` missing from: {err}");
-    }
+    assert_stopped(
+        &out_dir,
+        &out,
+        &[
+            "diverged",
+            "particle",
+            "phase",
+            "(x, z)",
+            "last good sample",
+        ],
+    );
     let diag = std::fs::read_to_string(out_dir.join("diagnostics.csv")).unwrap();
     assert!(diag.lines().count() >= 2, "no sample written: {diag}");
     let lower = diag.to_lowercase();
@@ -370,7 +370,6 @@ fn a_diverging_run_exits_3_naming_the_particle_and_keeps_finite_tables() {
         !lower.contains("nan") && !lower.contains("inf"),
         "a non-finite value reached diagnostics.csv: {diag}"
     );
-    assert_stopped_summary(&out_dir, &out);
 }
 
 #[test]
@@ -517,11 +516,16 @@ fn a_corrupt_or_mismatched_checkpoint_exits_2_with_the_reason() {
     assert!(!path.exists());
 }
 
-/// A run that stopped (exit 3) writes `summary.json` with the reason: the message it printed.
-fn assert_stopped_summary(out_dir: &std::path::Path, out: &std::process::Output) {
+/// A run that stopped: exit 3, a message holding every one of `words`, and `summary.json`
+/// in `out_dir` with the reason, the message it printed.
+fn assert_stopped(out_dir: &std::path::Path, out: &std::process::Output, words: &[&str]) {
+    assert_eq!(out.status.code(), Some(3), "{}", describe(out));
+    let err = String::from_utf8_lossy(&out.stderr);
+    for word in words {
+        assert!(err.contains(word), "`{word}` missing from: {err}");
+    }
     let text = std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json");
     let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
     let reason = summary["stopped"].as_str().expect("a `stopped` reason");
     assert!(
         !reason.is_empty() && err.contains(reason),
@@ -549,27 +553,26 @@ fn a_blowing_up_run_exits_3_at_its_first_unphysical_state() {
         "--set",
         "fluid.dx=0.01",
     ]);
-    assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
-    let err = String::from_utf8_lossy(&out.stderr);
-    for word in [
-        "fluid particles (",
-        "were excluded",
-        "density out of the band",
-        "fluid particle",
-        "rho/rho0",
-        "(x, z)",
-        "excluded.csv",
-        "last good sample",
-    ] {
-        assert!(err.contains(word), "`{word}` missing from: {err}");
-    }
+    assert_stopped(
+        &out_dir,
+        &out,
+        &[
+            "fluid particles (",
+            "were excluded",
+            "density out of the band",
+            "fluid particle",
+            "rho/rho0",
+            "(x, z)",
+            "excluded.csv",
+            "last good sample",
+        ],
+    );
     for file in ["diagnostics.csv", "excluded.csv"] {
         let text = std::fs::read_to_string(out_dir.join(file)).unwrap();
         assert!(!text.to_lowercase().contains("nan"), "{file}: {text}");
     }
     let excluded = std::fs::read_to_string(out_dir.join("excluded.csv")).unwrap();
     assert!(excluded.lines().count() >= 2, "{excluded}");
-    assert_stopped_summary(&out_dir, &out);
 }
 
 #[test]
@@ -597,22 +600,21 @@ fn fluid_through_a_missing_wall_is_excluded_and_stops_the_run_at_one_percent() {
         ])
     };
     let out = run("0.01");
-    assert_eq!(out.status.code(), Some(3), "{}", describe(&out));
-    let err = String::from_utf8_lossy(&out.stderr);
-    for word in [
-        "were excluded",
-        "more than exclusion.max_share = 1 %",
-        "left the domain",
-        "0 density out of the band",
-        "went through a wall or past its end",
-        "excluded.csv",
-    ] {
-        assert!(err.contains(word), "`{word}` missing from: {err}");
-    }
+    assert_stopped(
+        &out_dir,
+        &out,
+        &[
+            "were excluded",
+            "more than exclusion.max_share = 1 %",
+            "left the domain",
+            "0 density out of the band",
+            "went through a wall or past its end",
+            "excluded.csv",
+        ],
+    );
     let table = std::fs::read_to_string(out_dir.join("excluded.csv")).unwrap();
     // 406 fluid particles: the fifth excluded stops the run
     assert!(table.lines().count() > 5, "{table}");
-    assert_stopped_summary(&out_dir, &out);
     // allowed to lose them all, the run finishes and says how many it excluded
     let out = run("1.0");
     assert!(out.status.success(), "{}", describe(&out));
