@@ -291,6 +291,11 @@ fn corpus() -> Vec<Input> {
         &["geometry.walls.1=Polyline(points: [(0.2, 0.05), (0.4, 0.05), (0.3, 0.05)])"],
         &["exclusion.max_share=1.5"],
         &["exclusion.max_share=NaN"],
+        &["time.integrator=Verlet(euler_every: 0)"],
+        &["time.integrator=Verlet(euler_every: 100000)"],
+        &["time.integrator=Verlet(euler: 3)"],
+        &["time.integrator=Verlet"],
+        &["time.integrator=Leapfrog"],
     ] {
         v.push(set_input("dam-break.ron", sets, refused));
     }

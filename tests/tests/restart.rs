@@ -95,27 +95,22 @@ fn assert_restart_matches(reference: &RunReport, restarted: &RunReport) {
     );
 }
 
-#[test]
-fn restart_after_a_crash_is_bit_for_bit() {
-    let case = checkpointed_case(&[wet_probe()]);
-    let dir = Scratch::new("restart-crash");
-    let reference = run_through(&case, &dir.join("straight"));
-    assert_eq!(reference.diagnostics.rows().len(), 21);
-
-    // at a sample without and at one with a VTU frame
+/// `case` crashed at diagnostics samples 7 (no VTU frame) and 10 (one) and restarted writes
+/// what `reference` (run straight through into `dir/straight`) wrote.
+fn assert_crashes_restart_bit_for_bit(case: &Case, dir: &Scratch, reference: &RunReport) {
     let mut failures = Vec::new();
     for crash_at in [7, 10] {
         let out = dir.join(format!("crash-{crash_at}"));
-        let t = run_and_crash(&case, &out, crash_at);
+        let t = run_and_crash(case, &out, crash_at);
         // the crashed run has no summary: reading it back says how to continue it
         let err = format!("{:#}", RunReport::read(&out).unwrap_err());
         assert!(
             err.contains("did not finish") && err.contains("--restart"),
             "{err}"
         );
-        let restarted = run(&case, &options(&out, true), &mut |_| {})
+        let restarted = run(case, &options(&out, true), &mut |_| {})
             .unwrap_or_else(|e| panic!("restart after the crash at sample {crash_at}: {e:#}"));
-        assert_restart_matches(&reference, &restarted);
+        assert_restart_matches(reference, &restarted);
         let (problems, _) = compare_outputs(&dir.join("straight"), &out);
         if !problems.is_empty() {
             failures.push(format!(
@@ -125,6 +120,16 @@ fn restart_after_a_crash_is_bit_for_bit() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn restart_after_a_crash_is_bit_for_bit() {
+    let case = checkpointed_case(&[wet_probe()]);
+    let dir = Scratch::new("restart-crash");
+    let reference = run_through(&case, &dir.join("straight"));
+    assert_eq!(reference.diagnostics.rows().len(), 21);
+
+    assert_crashes_restart_bit_for_bit(&case, &dir, &reference);
 
     // the finished run reads back as the report it returned, bit for bit
     let back = RunReport::read(&dir.join("straight")).unwrap_or_else(|e| panic!("{e:#}"));
@@ -146,6 +151,24 @@ fn restart_after_a_crash_is_bit_for_bit() {
     ] {
         assert_eq!(bits(a), bits(b));
     }
+}
+
+/// With Verlet (one time level kept beside the state) a run checkpoints only where its next
+/// step is an Euler step, so a crash between them restarts from the last such step and
+/// writes the same files.
+#[test]
+fn verlet_restart_after_a_crash_is_bit_for_bit() {
+    let mut case = checkpointed_case(&[wet_probe()]);
+    case.time.integrator = sph_case::Integrator::Verlet { euler_every: 7 };
+    let dir = Scratch::new("restart-crash-verlet");
+    let reference = run_through(&case, &dir.join("straight"));
+    assert_eq!(reference.diagnostics.rows().len(), 21);
+    let s = &reference.summary;
+    assert_eq!(
+        s.force_evaluations, s.steps,
+        "one force evaluation per step"
+    );
+    assert_crashes_restart_bit_for_bit(&case, &dir, &reference);
 }
 
 #[test]

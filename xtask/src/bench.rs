@@ -1,6 +1,7 @@
 //! `cargo xtask bench`: throughput on `cases/bench-dambreak.ron` at several spacings and
 //! thread counts (docs/performance.md). Particle-steps/s counts every particle the force loop
-//! evaluates, fluid and boundary alike; fluid-particle-steps/s counts the fluid only.
+//! evaluates, fluid and boundary alike; fluid-particle-steps/s counts the fluid only; the wall
+//! time per simulated second is what a user waits, for each integrator.
 
 use crate::validate::with_sets;
 use anyhow::Result;
@@ -27,6 +28,33 @@ fn load(root: &Path, name: &str, sets: &[String]) -> Result<Case> {
     with_sets(&base, sets)
 }
 
+/// An integrator the benchmark times (`--integrators`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchIntegrator {
+    /// The predictor–corrector (two force evaluations a step).
+    PredictorCorrector,
+    /// Verlet with an Euler step every 40 (one force evaluation a step).
+    Verlet,
+}
+
+impl BenchIntegrator {
+    /// The `--set` that selects it.
+    fn set(self) -> String {
+        match self {
+            BenchIntegrator::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
+            BenchIntegrator::Verlet => "time.integrator=Verlet(euler_every: 40)".into(),
+        }
+    }
+
+    /// Its name in the tables.
+    fn name(self) -> &'static str {
+        match self {
+            BenchIntegrator::PredictorCorrector => "predictor-corrector",
+            BenchIntegrator::Verlet => "Verlet",
+        }
+    }
+}
+
 /// Prints a row and adds it to the table.
 fn row(table: &mut String, line: &str) {
     println!("{line}");
@@ -38,30 +66,40 @@ fn single_phase(
     root: &Path,
     dxs: &[f64],
     threads: &[usize],
+    integrators: &[BenchIntegrator],
     end: Option<f64>,
     table: &mut String,
     json: &mut Vec<serde_json::Value>,
 ) -> Result<()> {
     let _ = writeln!(
         table,
-        "| dx (m) | threads | fluid | boundary | steps | force evals | wall (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) |"
+        "| dx (m) | integrator | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) |"
     );
-    let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|");
-    for &dx in dxs {
-        let mut sets = vec![format!("fluid.dx={dx}")];
+    let _ = writeln!(
+        table,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (&dx, &integ) in dxs
+        .iter()
+        .flat_map(|d| integrators.iter().map(move |i| (d, i)))
+    {
+        let mut sets = vec![format!("fluid.dx={dx}"), integ.set()];
         if let Some(e) = end {
             sets.push(format!("time.end={e}"));
         }
         let case = load(root, "bench-dambreak", &sets)?;
         for &th in threads {
-            let s = bench_run(root, &format!("dx{dx}-t{th}"), &case, th)?;
+            let tag = format!("dx{dx}-{}-t{th}", integ.name());
+            let s = bench_run(root, &tag, &case, th)?;
             let line = format!(
-                "| {dx} | {th} | {} | {} | {} | {} | {:.2} | {:.3e} | {:.3e} | {:.0} | {:.0} |",
+                "| {dx} | {} | {th} | {} | {} | {} | {} | {:.2} | {:.0} | {:.3e} | {:.3e} | {:.0} | {:.0} |",
+                integ.name(),
                 s.fluid_particles,
                 s.boundary_particles,
                 s.steps,
                 s.force_evaluations,
                 s.wall_time_s,
+                s.wall_time_s / s.simulated_time_s,
                 s.particle_steps_per_s,
                 s.fluid_particle_steps_per_s,
                 s.bytes_per_particle,
@@ -100,7 +138,9 @@ fn two_phase(
     for &th in threads {
         let s = bench_run(root, &format!("hysing-t{th}"), &hy, th)?;
         let single = json.iter().find(|v| {
-            v["threads"].as_u64() == Some(th as u64) && v["fluid_particles"].as_u64() == Some(20000)
+            v["threads"].as_u64() == Some(th as u64)
+                && v["fluid_particles"].as_u64() == Some(20000)
+                && v["force_evaluations"].as_u64() == v["steps"].as_u64().map(|n| 2 * n)
         });
         let ratio = single
             .and_then(|v| v["particle_steps_per_s"].as_f64())
@@ -117,11 +157,16 @@ fn two_phase(
 }
 
 /// Runs the benchmark and writes target/bench/results.md and results.json.
-pub fn run(dxs: &[f64], threads: &[usize], end: Option<f64>) -> Result<bool> {
+pub fn run(
+    dxs: &[f64],
+    threads: &[usize],
+    integrators: &[BenchIntegrator],
+    end: Option<f64>,
+) -> Result<bool> {
     let root = crate::validate::root();
     let mut table = String::new();
     let mut json = Vec::new();
-    single_phase(&root, dxs, threads, end, &mut table, &mut json)?;
+    single_phase(&root, dxs, threads, integrators, end, &mut table, &mut json)?;
     two_phase(&root, threads, end, &mut table, &mut json)?;
     let dir = root.join("target").join("bench");
     write_atomic_string(dir.join("results.md"), &table)?;

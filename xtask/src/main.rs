@@ -90,6 +90,9 @@ enum Command {
         /// Thread counts.
         #[arg(long, value_delimiter = ',', default_values_t = vec![1, 2])]
         threads: Vec<usize>,
+        /// Integrators to time.
+        #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![bench::BenchIntegrator::PredictorCorrector, bench::BenchIntegrator::Verlet])]
+        integrators: Vec<bench::BenchIntegrator>,
         /// End time override (s).
         #[arg(long)]
         end: Option<f64>,
@@ -152,7 +155,12 @@ fn main() -> ExitCode {
             sets,
             fresh,
         }),
-        Command::Bench { dx, threads, end } => bench::run(&dx, &threads, end),
+        Command::Bench {
+            dx,
+            threads,
+            integrators,
+            end,
+        } => bench::run(&dx, &threads, &integrators, end),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -87,7 +87,7 @@ pub enum Scheme {
     DeltaPlusSph,
 }
 
-/// Time integration (predictor–corrector, eq. 22–24; variable Δt, model.md §2).
+/// Time integration (predictor–corrector, eq. 22–24, or Verlet; variable Δt, model.md §2).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Time {
@@ -99,6 +99,56 @@ pub struct Time {
     /// Largest time step allowed (s); default none.
     #[serde(default)]
     pub dt_max: Option<f64>,
+    /// The time integration; default `PredictorCorrector`.
+    #[serde(default)]
+    pub integrator: Integrator,
+}
+
+/// The time integration scheme.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub enum Integrator {
+    /// The seed paper's predictor–corrector (model.md eq. 22–24): two force evaluations per
+    /// step.
+    #[default]
+    PredictorCorrector,
+    /// Verlet (1967) as DualSPHysics applies it (Crespo et al. 2015): one force evaluation per
+    /// step, central differences over two steps and an Euler step every `euler_every` steps
+    /// (`sph-physics/src/verlet1967.rs`).
+    Verlet {
+        /// Steps between Euler steps, 1 to 1000; default 40.
+        #[serde(default = "default_euler_every")]
+        euler_every: u32,
+    },
+}
+
+/// DualSPHysics's default number of steps between Verlet's Euler steps.
+pub const DEFAULT_EULER_EVERY: u32 = 40;
+
+fn default_euler_every() -> u32 {
+    DEFAULT_EULER_EVERY
+}
+
+impl Integrator {
+    /// Force evaluations per step.
+    pub fn evaluations_per_step(self) -> u32 {
+        match self {
+            Integrator::PredictorCorrector => 2,
+            Integrator::Verlet { .. } => 1,
+        }
+    }
+
+    /// One line for `sph check`.
+    pub fn describe(self) -> String {
+        match self {
+            Integrator::PredictorCorrector => {
+                "predictor-corrector, 2 force evaluations a step".to_string()
+            }
+            Integrator::Verlet { euler_every } => {
+                format!("Verlet, 1 force evaluation a step, an Euler step every {euler_every}")
+            }
+        }
+    }
 }
 
 fn default_gravity() -> (f64, f64) {
@@ -134,6 +184,7 @@ impl Time {
             end,
             cfl: default_cfl(),
             dt_max: None,
+            integrator: Integrator::default(),
         }
     }
 }

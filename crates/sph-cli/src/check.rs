@@ -184,11 +184,14 @@ impl CheckReport {
                 }
             }
         }
+        let _ = writeln!(s, "integrator  {}", case.time.integrator.describe());
         let _ = writeln!(s, "dt (first)  {:.4e} s", self.dt0);
         let _ = writeln!(
             s,
-            "steps       ~{:.0} to t = {} s (at the first dt)",
-            self.steps_estimate, case.time.end
+            "steps       ~{:.0} to t = {} s (at the first dt), ~{:.0} force evaluations",
+            self.steps_estimate,
+            case.time.end,
+            self.steps_estimate * f64::from(case.time.integrator.evaluations_per_step())
         );
         let _ = writeln!(
             s,

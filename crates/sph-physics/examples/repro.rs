@@ -151,6 +151,7 @@ fn dam_break(ddt: DensityDiffusion, slip: bool, paddle: bool) -> Solver<Wendland
         damping: vec![],
         shifting: sph_physics::Shifting::Off,
         tensile_control: false,
+        integrator: Default::default(),
         floating: Vec::new(),
     };
     sph_physics::initial::set_hydrostatic_density(&mut ps, &params, 0.0);
@@ -202,6 +203,7 @@ fn two_phase(repulsive: bool) -> Solver<WendlandC2> {
         damping: vec![],
         shifting: sph_physics::Shifting::Off,
         tensile_control: false,
+        integrator: Default::default(),
         floating: Vec::new(),
     };
     sph_physics::initial::set_hydrostatic_density(&mut ps, &params, 0.0);

@@ -11,7 +11,7 @@
 //! (`RepulsiveWalls`), [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density
 //! diffusion), [`morris2000`] (surface tension, eq. 9–18, a post-pass term), [`tait`]
 //! (eq. 19), [`shepard`] (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24,
-//! and Δt), [`altomare2017`] (damping zone), [`monaghan2003`] (floating rigid bodies).
+//! and Δt), [`verlet1967`] (Verlet, one force evaluation per step), [`altomare2017`] (damping zone), [`monaghan2003`] (floating rigid bodies).
 //!
 //! The pair loop ([`forces`]) is generic over a scheme, a tuple of [`terms::PairTerm`]s that
 //! [`scheme::with_scheme`] assembles from [`Params`]; [`forces`] documents, step by step,
@@ -48,11 +48,14 @@ pub mod sun2017;
 pub mod sun2018;
 pub mod tait;
 pub mod terms;
+pub mod verlet1967;
 
 pub use altomare2017::DampingZone;
 pub use body_motion::{BodyMotion, NoBodies};
 pub use monaghan2003::{BodyLoad, FloatingBody, FloatingRecord, RigidState};
-pub use params::{DensityDiffusion, Params, PhaseParams, Shifting, ViscosityKind, WallModel};
+pub use params::{
+    DensityDiffusion, Integrator, Params, PhaseParams, Shifting, ViscosityKind, WallModel,
+};
 pub use particles::{flags, Kind, NewParticle, Particles, FIXED_BODY};
 pub use solver::{fixed_chunk_sum, update_pressure, Solver};
 pub use stepper::{Stepper, StepperState};

@@ -169,20 +169,36 @@ pub(crate) fn advance(
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
-                    // Dynamic boundary particles never go below the reference density: a wall
-                    // in tension would pull the fluid onto it (as DualSPHysics clamps).
-                    if *rhoi < eos[0].rho0 {
-                        *rhoi = eos[0].rho0;
-                    }
-                    let new_rho = *rhoi;
-                    if body[i] != FIXED_BODY {
-                        let k = id[i] as usize;
-                        [*xi, *zi, *vxi, *vzi] = bodies.particle(body[i], x0[k], z0[k]);
-                    }
-                    *pi = eos[0].pressure(new_rho);
+                    let k = id[i] as usize;
+                    let state = [xi, zi, vxi, vzi];
+                    (*rhoi, *pi) =
+                        boundary_particle(new_rho, body[i], (x0[k], z0[k]), bodies, &eos[0], state);
                 }
             }
         });
+}
+
+/// A boundary particle after a stage or step to the density `rho`: (its density, its
+/// pressure), its [x, z, vx, vz] in `state` its body's (at the stage's time in `bodies`) if it
+/// is on a moving body, from its reference position `at0`. Dynamic boundary particles never go
+/// below the reference density: a wall in tension would pull the fluid onto it (as
+/// DualSPHysics clamps).
+#[inline(always)]
+pub(crate) fn boundary_particle(
+    rho: f64,
+    body: u16,
+    at0: (f64, f64),
+    bodies: &Poses,
+    eos: &crate::tait::Tait,
+    state: [&mut f64; 4],
+) -> (f64, f64) {
+    // (a comparison, not `max`: a NaN stays NaN, for the run's non-finite check to see)
+    let rho = if rho < eos.rho0 { eos.rho0 } else { rho };
+    if body != FIXED_BODY {
+        let [x, z, vx, vz] = state;
+        [*x, *z, *vx, *vz] = bodies.particle(body, at0.0, at0.1);
+    }
+    (rho, eos.pressure(rho))
 }
 
 /// A fluid particle's [x, z, vx, vz] after the stage, from its saved state and acceleration.

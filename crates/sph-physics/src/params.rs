@@ -69,6 +69,21 @@ pub enum Shifting {
     Sun2017,
 }
 
+/// The time integration, a case option (`time.integrator`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// The predictor–corrector of [`crate::monaghan1989`] (model.md eq. 22–24): two force
+    /// evaluations per step (the paper's).
+    #[default]
+    PredictorCorrector,
+    /// The Verlet scheme of [`crate::verlet1967`]: one force evaluation per step, an Euler
+    /// step every `euler_every` steps.
+    Verlet {
+        /// Steps between Euler steps (≥ 1; DualSPHysics's default 40).
+        euler_every: u32,
+    },
+}
+
 /// Everything the force loop and the integrator need besides the particles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
@@ -86,6 +101,8 @@ pub struct Params {
     pub walls: WallModel,
     /// Courant number C.
     pub cfl: f64,
+    /// Time integration.
+    pub integrator: Integrator,
     /// Largest Δt (s).
     pub dt_max: f64,
     /// Shepard filter every N steps (0: off).

@@ -1,14 +1,15 @@
 //! The solver state and one time step: neighbour sort, rates, predictor, sort, rates,
-//! corrector (two force evaluations per step).
+//! corrector (two force evaluations per step), or with Verlet sort, rates, step (one).
 
 use crate::english2021::{extrapolate_walls, WallExtrapolation};
 use crate::forces::{compute_rates, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
-use crate::params::{Params, Shifting, WallModel};
+use crate::params::{Integrator, Params, Shifting, WallModel};
 use crate::particles::{Kind, Particles};
 use crate::shepard::{shepard_filter, WallsFilter};
 use crate::sun2017::{shift_particles, ShiftWork};
+use crate::verlet1967::{self, VerletStep};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::{Bounds, CellList};
@@ -42,6 +43,12 @@ pub struct Solver<K: Kernel> {
     rigid: Vec<RigidState>,
     /// Their loads at the last force evaluation.
     loads: Vec<BodyLoad>,
+    /// With Verlet: the floating bodies' states one step before `rigid`.
+    rigid_prev: Vec<RigidState>,
+    /// With Verlet: the steps since the last Euler step, that one included; `None` while the
+    /// particles' saved arrays hold no level before the current one (at the start and after
+    /// a restore).
+    since_euler: Option<u32>,
 }
 
 impl<K: Kernel> Solver<K> {
@@ -66,6 +73,8 @@ impl<K: Kernel> Solver<K> {
             walls: WallExtrapolation::default(),
             rigid: params.floating.iter().map(RigidState::at_rest).collect(),
             loads: vec![BodyLoad::default(); params.floating.len()],
+            rigid_prev: params.floating.iter().map(RigidState::at_rest).collect(),
+            since_euler: None,
             params,
         }
     }
@@ -165,10 +174,19 @@ impl<K: Kernel> Solver<K> {
         &self.shift
     }
 
-    /// Advances one step; returns Δt. With shifting, the particles are first shifted once on
-    /// the sorted state, with the last step's Δt, and sorted again.
+    /// Advances one step with the case's integrator; returns Δt. With shifting, the particles
+    /// are first shifted once on the sorted state, with the last step's Δt, and sorted again.
     pub fn step(&mut self, motion: &dyn BodyMotion) -> f64 {
-        self.sort_with(false);
+        match self.params.integrator {
+            Integrator::PredictorCorrector => self.step_predictor_corrector(motion),
+            Integrator::Verlet { euler_every } => self.step_verlet(motion, euler_every),
+        }
+    }
+
+    /// What every integrator does before its step's first force evaluation: sort (permuting
+    /// the saved level if `with_saved`), shift, and the Shepard filter when it is due.
+    fn prepare(&mut self, with_saved: bool) {
+        self.sort_with(with_saved);
         if self.params.shifting == Shifting::Sun2017 && self.last_dt > 0.0 {
             shift_particles(
                 &self.kernel,
@@ -178,14 +196,9 @@ impl<K: Kernel> Solver<K> {
                 self.last_dt,
                 &mut self.shift,
             );
-            self.sort_with(false);
+            self.sort_with(with_saved);
         }
-        if self.params.shepard_interval > 0
-            && self.steps > 0
-            && self
-                .steps
-                .is_multiple_of(self.params.shepard_interval as u64)
-        {
+        if self.shepard_due() {
             let which = match self.params.walls {
                 WallModel::ModifiedDynamic => WallsFilter::KeepNearWalls,
                 _ => WallsFilter::All,
@@ -193,13 +206,50 @@ impl<K: Kernel> Solver<K> {
             shepard_filter(&self.kernel, &mut self.particles, &self.cells, which);
             update_pressure(&mut self.particles, &self.params);
         }
-        let t = self.time;
+    }
+
+    /// Whether the Shepard filter runs before the next step.
+    fn shepard_due(&self) -> bool {
+        self.params.shepard_interval > 0
+            && self.steps > 0
+            && self
+                .steps
+                .is_multiple_of(self.params.shepard_interval as u64)
+    }
+
+    /// With Verlet: whether the next step is an Euler step: the first, the first after a
+    /// restore, the one after a Shepard filter (which filters the current density only: a
+    /// central step would carry the unfiltered level before it on), and one every
+    /// `euler_every` steps or sooner where the viscosity needs it
+    /// ([`verlet1967::cycle_length`], at the last Δt).
+    fn next_is_euler(&self, euler_every: u32) -> bool {
+        match self.since_euler {
+            None => true,
+            Some(k) => {
+                k >= verlet1967::cycle_length(&self.params, self.last_dt, euler_every)
+                    || self.shepard_due()
+            }
+        }
+    }
+
+    /// One force evaluation of the prepared state at `t` (walls set, loads on the floating
+    /// bodies taken) and the step it allows: (the bodies' accelerations, Δt).
+    fn evaluate_at(&mut self, motion: &dyn BodyMotion, t: f64) -> (Vec<[f64; 3]>, f64) {
         self.set_walls(motion, t);
         self.evaluate();
         self.force_evaluations += 1;
-        let a_n = self.body_accelerations(motion, t);
+        let a = self.body_accelerations(motion, t);
         let dt = time_step(&self.params, &self.particles, &self.rates)
-            .min(self.body_dt_limit(motion, &a_n));
+            .min(self.body_dt_limit(motion, &a));
+        (a, dt)
+    }
+
+    /// One predictor–corrector step ([`crate::monaghan1989`], eq. 22–24).
+    fn step_predictor_corrector(&mut self, motion: &dyn BodyMotion) -> f64 {
+        // the saved state is stale here: it is overwritten below
+        self.prepare(false);
+        let t = self.time;
+        let (a_n, dt) = self.evaluate_at(motion, t);
         save_state(&mut self.particles);
         let saved = std::mem::take(&mut self.rigid);
         self.rigid = advance_bodies(&saved, &a_n, dt, Stage::Predictor);
@@ -225,10 +275,66 @@ impl<K: Kernel> Solver<K> {
             Stage::CorrectorFinal,
             &Poses::new(motion, t + dt, &self.params.floating, &self.rigid),
         );
+        self.finish_step(t, dt)
+    }
+
+    /// One Verlet step ([`crate::verlet1967`]): an Euler step first, after a restore and
+    /// every `euler_every` steps, a central one otherwise.
+    fn step_verlet(&mut self, motion: &dyn BodyMotion, euler_every: u32) -> f64 {
+        let central = !self.next_is_euler(euler_every);
+        // the level before the step is needed by a central step only
+        self.prepare(central);
+        let t = self.time;
+        let (a_n, dt) = self.evaluate_at(motion, t);
+        let step = if central {
+            VerletStep::Central {
+                span: self.last_dt + dt,
+            }
+        } else {
+            VerletStep::Euler
+        };
+        let next: Vec<RigidState> = (self.rigid.iter().zip(&self.rigid_prev).zip(&a_n))
+            .map(|((s, p), &a)| verlet1967::advance_body(s, p, a, dt, step))
+            .collect();
+        self.rigid_prev = std::mem::replace(&mut self.rigid, next);
+        verlet1967::advance(
+            &mut self.particles,
+            &self.rates,
+            &self.params,
+            dt,
+            step,
+            &Poses::new(motion, t + dt, &self.params.floating, &self.rigid),
+        );
+        self.since_euler = Some(if central {
+            self.since_euler.map_or(1, |k| k + 1)
+        } else {
+            1
+        });
+        self.finish_step(t, dt)
+    }
+
+    /// Counts a step of Δt = `dt` from `t`; returns Δt.
+    fn finish_step(&mut self, t: f64, dt: f64) -> f64 {
         self.time = t + dt;
         self.steps += 1;
         self.last_dt = dt;
         dt
+    }
+
+    /// Whether the next step depends on nothing but the state a checkpoint keeps
+    /// ([`crate::StepperState`]): always with the predictor–corrector; with Verlet when the
+    /// next step is an Euler step.
+    pub fn resumable(&self) -> bool {
+        match self.params.integrator {
+            Integrator::PredictorCorrector => true,
+            Integrator::Verlet { euler_every } => self.next_is_euler(euler_every),
+        }
+    }
+
+    /// Forgets the level before the current one (a restored state has none): the next Verlet
+    /// step is an Euler step.
+    pub(crate) fn forget_level(&mut self) {
+        self.since_euler = None;
     }
 }
 

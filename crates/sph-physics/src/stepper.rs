@@ -34,6 +34,12 @@ pub trait Stepper {
     /// [`Stepper::particles`]) out of the computation for good, between steps
     /// ([`Particles::retain`]).
     fn retain(&mut self, keep: &[bool]);
+    /// Whether the next step depends on nothing but what [`StepperState`] holds, so that a
+    /// checkpoint taken now restarts bit for bit (a multistep integrator between its
+    /// restarts is not); true by default.
+    fn resumable(&self) -> bool {
+        true
+    }
     /// The floating bodies ([`crate::monaghan2003`]): their states after the last step and
     /// their loads at the last force evaluation; none by default.
     fn floating(&self) -> Vec<FloatingRecord> {
@@ -88,6 +94,9 @@ impl<T: Stepper + ?Sized> Stepper for Box<T> {
     fn retain(&mut self, keep: &[bool]) {
         (**self).retain(keep)
     }
+    fn resumable(&self) -> bool {
+        (**self).resumable()
+    }
     fn floating(&self) -> Vec<FloatingRecord> {
         (**self).floating()
     }
@@ -129,6 +138,11 @@ impl<K: Kernel> Stepper for Solver<K> {
         self.force_evaluations = s.force_evaluations;
         self.last_dt = s.last_dt;
         self.set_rigid_states(s.rigid, s.loads);
+        self.forget_level();
+    }
+
+    fn resumable(&self) -> bool {
+        Solver::resumable(self)
     }
 
     fn retain(&mut self, keep: &[bool]) {

@@ -10,8 +10,8 @@ use sph_case::{
 use sph_neighbours::Bounds;
 use sph_physics::initial::set_hydrostatic_density;
 use sph_physics::{
-    flags, DampingZone, DensityDiffusion, FloatingBody, Kind, NewParticle, Params, Particles,
-    PhaseParams, Shifting, Tait, ViscosityKind, WallModel, FIXED_BODY,
+    flags, DampingZone, DensityDiffusion, FloatingBody, Integrator, Kind, NewParticle, Params,
+    Particles, PhaseParams, Shifting, Tait, ViscosityKind, WallModel, FIXED_BODY,
 };
 
 /// A moving rigid body of a case (a paddle), body index = position in [`Built::bodies`] + 1.
@@ -282,6 +282,12 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
             },
         },
         cfl: case.time.cfl,
+        integrator: match case.time.integrator {
+            sph_case::schema::Integrator::PredictorCorrector => Integrator::PredictorCorrector,
+            sph_case::schema::Integrator::Verlet { euler_every } => {
+                Integrator::Verlet { euler_every }
+            }
+        },
         dt_max: case.time.dt_max.unwrap_or(f64::INFINITY),
         shepard_interval: f.shepard_interval,
         surface_tension: f.surface_tension,

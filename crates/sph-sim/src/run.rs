@@ -335,7 +335,11 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                 });
                 last_report = Instant::now();
             }
-            if ckpt_every > 0.0 && last_ckpt.elapsed().as_secs_f64() > ckpt_every {
+            // a multistep integrator checkpoints where its next step needs no earlier level
+            if ckpt_every > 0.0
+                && last_ckpt.elapsed().as_secs_f64() > ckpt_every
+                && self.solver.resumable()
+            {
                 self.write_tables()?;
                 checkpoint::write(&self.ckpt_path, self.case, &self.checkpoint())?;
                 last_ckpt = Instant::now();

@@ -51,6 +51,13 @@ fn study(ctx: &Ctx) -> Result<Vec<Row>> {
         vtu: true,
         render: false,
         limits: sph_case::Limits::for_this_machine(),
+        // the request's `--set`s and `--scheme` reach the study's cases
+        sets: ctx
+            .sets
+            .iter()
+            .cloned()
+            .chain([format!("scheme={:?}", ctx.case.scheme)])
+            .collect(),
     };
     let rows = run_study(&opts);
     write_outputs(&ctx.dir, &rows, dx)?;

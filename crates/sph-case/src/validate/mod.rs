@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 
 use super::error::in_field;
-use super::schema::{Case, Output, Time};
+use super::schema::{Case, Integrator, Output, Time};
 
 mod bbox;
 mod bodies;
@@ -141,6 +141,14 @@ fn check_time(c: &mut Checker, t: &Time) {
     }
     if let Some(dt) = t.dt_max {
         c.positive("time.dt_max", dt, "a largest time step > 0 (s)");
+    }
+    if let Integrator::Verlet { euler_every } = t.integrator {
+        if !(1..=1000).contains(&euler_every) {
+            c.err(
+                "time.integrator.euler_every",
+                format!("expected 1 to 1000 steps between Euler steps, found {euler_every}"),
+            );
+        }
     }
 }
 

@@ -81,6 +81,7 @@ fn dam() -> Case {
             end: 1.0,
             cfl: 0.2,
             dt_max: None,
+            integrator: Default::default(),
         },
         output: Output {
             probes: vec![Probe {
@@ -575,6 +576,12 @@ fn time() {
     c.time.dt_max = Some(0.0);
     assert!(one(&c, "time.dt_max").contains("> 0 (s), found 0"));
     c.time.dt_max = Some(1e-4);
+    assert_eq!(validate(&c), vec![]);
+    for bad in [0, 1001] {
+        c.time.integrator = crate::schema::Integrator::Verlet { euler_every: bad };
+        assert!(one(&c, "time.integrator.euler_every").contains("1 to 1000"));
+    }
+    c.time.integrator = crate::schema::Integrator::Verlet { euler_every: 40 };
     assert_eq!(validate(&c), vec![]);
 }
 

@@ -44,6 +44,10 @@ pub struct Args {
     /// The size limits of every run (as `sph run`'s), checked before any run starts.
     #[command(flatten)]
     pub limits: crate::limits::LimitArgs,
+    /// Change a field of every run's case, as `sph run --set` (repeatable), e.g.
+    /// `--set 'time.integrator=Verlet(euler_every: 40)'`.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub sets: Vec<String>,
 }
 
 /// Bad input to `sph study` (an unknown case, a case its options make invalid or too large):
@@ -104,7 +108,7 @@ pub fn main(a: Args) -> Result<bool> {
     // every run's case is checked before any starts: a refused one stops the study at once
     for &k in &cases {
         for &s in &shifts {
-            load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &limits)
+            load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &a.sets, &limits)
                 .map_err(|e| anyhow!(Refused(format!("{e:#}"))))?;
         }
     }
@@ -120,6 +124,7 @@ pub fn main(a: Args) -> Result<bool> {
         vtu: !a.no_vtu,
         render: !a.no_vtu,
         limits,
+        sets: a.sets.clone(),
     };
     eprintln!(
         "boom study: {n_runs} runs at dx = {dx} m, {} at once, into {}",

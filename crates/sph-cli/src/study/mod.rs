@@ -119,6 +119,8 @@ pub struct StudyOptions {
     pub render: bool,
     /// The size limits every run's case must keep (`--allow-large` lifts them).
     pub limits: Limits,
+    /// `FIELD=VALUE` overrides applied to every run's case after the study's own (`--set`).
+    pub sets: Vec<String>,
 }
 
 /// What one run of the study gave.
@@ -166,13 +168,15 @@ pub struct GateSample {
 }
 
 /// Loads a study case at spacing `dx`, its oil released `shift`·Δx off in x, ending at `end`,
-/// validated and within `limits` (as `sph run` checks a case before building anything).
+/// with the overrides `extra` applied last, validated and within `limits` (as `sph run`
+/// checks a case before building anything).
 pub fn load_study_case(
     cases_dir: Option<&Path>,
     k: usize,
     dx: f64,
     shift: f64,
     end: Option<f64>,
+    extra: &[String],
     limits: &Limits,
 ) -> Result<Case> {
     let (case, path) = read_study_case(cases_dir, k)?;
@@ -193,6 +197,7 @@ pub fn load_study_case(
     if let Some(e) = end {
         sets.push(format!("time.end={e}"));
     }
+    sets.extend_from_slice(extra);
     let case = apply_overrides(&case, &sets).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let mut errors = validate(&case);
     if errors.is_empty() {
@@ -254,6 +259,7 @@ fn run_one(opts: &StudyOptions, k: usize, shift: f64, threads: usize) -> Result<
         opts.dx,
         shift,
         opts.end,
+        &opts.sets,
         &opts.limits,
     )?;
     let dir = opts.out.join(run_label(k, shift));

@@ -42,6 +42,7 @@ pub(crate) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Para
         damping: vec![],
         shifting: crate::Shifting::Off,
         tensile_control: false,
+        integrator: Default::default(),
         floating: Vec::new(),
     }
 }
