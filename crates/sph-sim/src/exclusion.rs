@@ -181,30 +181,35 @@ impl Exclusion {
         self.table.rows().iter().map(|r| r[2] as u32)
     }
 
-    /// Why a fluid particle at `i` of `ps` is to be excluded, if it is.
-    fn cause(&self, ps: &Particles, i: usize) -> Option<Cause> {
-        if ps.kind[i] != Kind::Fluid {
-            return None;
-        }
-        if !self.domain.contains(ps.x[i], ps.z[i]) {
-            return Some(Cause::Domain);
-        }
-        let (lo, hi) = self.band[ps.phase[i] as usize];
-        (!(lo..=hi).contains(&ps.rho[i])).then_some(Cause::Density)
+    /// The rule for one particle: (outside the domain, outside its phase's band), both false
+    /// for a wall particle. Without a branch (the comparisons are combined bit by bit), so
+    /// that [`Exclusion::any`] is one straight pass; a NaN position or density is outside.
+    #[inline(always)]
+    fn test(&self, x: f64, z: f64, rho: f64, phase: u8, kind: Kind) -> (bool, bool) {
+        let d = &self.domain;
+        let (lo, hi) = self.band.get(phase as usize).copied().unwrap_or((0.0, 0.0));
+        let fluid = kind == Kind::Fluid;
+        let inside = (x >= d.xmin) & (x <= d.xmax) & (z >= d.zmin) & (z <= d.zmax);
+        let in_band = (rho >= lo) & (rho <= hi);
+        (fluid & !inside, fluid & !in_band)
     }
 
-    /// Whether any particle of `ps` is to be excluded: one pass without a branch per
-    /// particle (the comparisons are combined bit by bit), the common case being none.
+    /// Why the particle at `i` of `ps` is to be excluded, if it is.
+    fn cause(&self, ps: &Particles, i: usize) -> Option<Cause> {
+        match self.test(ps.x[i], ps.z[i], ps.rho[i], ps.phase[i], ps.kind[i]) {
+            (true, _) => Some(Cause::Domain),
+            (false, true) => Some(Cause::Density),
+            (false, false) => None,
+        }
+    }
+
+    /// Whether any particle of `ps` is to be excluded, the common case being none.
     fn any(&self, ps: &Particles) -> bool {
-        let d = &self.domain;
-        let band = &self.band;
         (ps.x.iter().zip(&ps.z))
             .zip(ps.rho.iter().zip(&ps.phase).zip(&ps.kind))
             .fold(false, |any, ((&x, &z), ((&rho, &phase), &kind))| {
-                let (lo, hi) = band.get(phase as usize).copied().unwrap_or((0.0, 0.0));
-                let inside = (x >= d.xmin) & (x <= d.xmax) & (z >= d.zmin) & (z <= d.zmax);
-                let in_band = (rho >= lo) & (rho <= hi);
-                any | ((kind == Kind::Fluid) & !(inside & in_band))
+                let (out, off_band) = self.test(x, z, rho, phase, kind);
+                any | out | off_band
             })
     }
 
