@@ -453,11 +453,16 @@ fn leaks(run: &Path, dir: &Path) -> Vec<String> {
             continue;
         };
         let name = r.file_name().and_then(|s| s.to_str()).unwrap_or("run");
-        // the fluid as built: what is left plus what was excluded
-        let fluid = std::fs::read_to_string(r.join("summary.json"))
+        // the fluid as built: what is left plus what was excluded; read field by field, so
+        // that the note is given for a summary of any version (or a partial one)
+        let summary = std::fs::read_to_string(r.join("summary.json"))
             .ok()
-            .and_then(|s| serde_json::from_str::<sph_sim::output::summary::Summary>(&s).ok())
-            .map(|s| (s.fluid_particles + s.excluded.particles) as f64);
+            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok());
+        let fluid = summary.as_ref().and_then(|v| {
+            Some(
+                v["fluid_particles"].as_f64()? + v["excluded"]["particles"].as_f64().unwrap_or(0.0),
+            )
+        });
         let share = |n: f64| {
             fluid.map_or(String::new(), |f| {
                 format!(" ({:.2} % of the fluid)", 100.0 * n / f)
