@@ -33,7 +33,8 @@ fn load(root: &Path, name: &str, sets: &[String]) -> Result<Case> {
 pub enum BenchIntegrator {
     /// The predictor–corrector (two force evaluations a step).
     PredictorCorrector,
-    /// Verlet with an Euler step every 40 (one force evaluation a step).
+    /// Verlet with the case format's default Euler step every 40 (one force evaluation a
+    /// step).
     Verlet,
 }
 
@@ -42,7 +43,10 @@ impl BenchIntegrator {
     fn set(self) -> String {
         match self {
             BenchIntegrator::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
-            BenchIntegrator::Verlet => "time.integrator=Verlet(euler_every: 40)".into(),
+            BenchIntegrator::Verlet => format!(
+                "time.integrator=Verlet(euler_every: {})",
+                sph_case::DEFAULT_EULER_EVERY
+            ),
         }
     }
 

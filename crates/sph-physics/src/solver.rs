@@ -278,8 +278,8 @@ impl<K: Kernel> Solver<K> {
         self.finish_step(t, dt)
     }
 
-    /// One Verlet step ([`crate::verlet1967`]): an Euler step first, after a restore and
-    /// every `euler_every` steps, a central one otherwise.
+    /// One Verlet step ([`crate::verlet1967`]): an Euler step where `next_is_euler` says so,
+    /// a central one otherwise.
     fn step_verlet(&mut self, motion: &dyn BodyMotion, euler_every: u32) -> f64 {
         let central = !self.next_is_euler(euler_every);
         // the level before the step is needed by a central step only

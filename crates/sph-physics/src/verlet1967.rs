@@ -13,7 +13,13 @@
 //!
 //! and Pⁿ⁺¹ = EOS(ρⁿ⁺¹). The first step, every `euler_every`-th step after it, the first step
 //! after a restore and the step after a Shepard filter ([`crate::shepard`], which filters ρⁿ
-//! only: a central step would carry the unfiltered ρⁿ⁻¹ on) are Euler steps.
+//! only: a central step would carry the unfiltered ρⁿ⁻¹ on) are Euler steps, and viscous
+//! fluids take them sooner (below).
+//!
+//! Crespo et al. write the Verlet step with 2Δtₙ for a step that is nearly constant; here the span is the true one, t⁽ⁿ⁺¹⁾ − t⁽ⁿ⁻¹⁾ = Δtₙ₋₁ + Δtₙ. For the
+//! acoustic part of the equations (u and ρ driving each other) the central difference is
+//! neutrally stable for ωΔt < 1, where the predictor–corrector grows as 1 + ¼(ωΔt)⁴ per step and
+//! leans on the viscosity; its odd–even mode is what the Euler steps remove.
 //!
 //! Viscosity: for a diffusive term u̇ = −μu the central difference is unstable at any Δt (its
 //! second root grows as 1 + μΔt per step); only the Euler steps stop it. The laminar
@@ -21,11 +27,7 @@
 //! model.md §2), the artificial viscosity's ν = αhc0/8; so the steps between Euler steps are
 //! at most h²/(16 ν Δt) ([`cycle_length`]), which keeps that growth within e per cycle. Water
 //! (ν = 10⁻⁶ m²/s) never comes near it; the Laplace droplet (ν = 0.05 m²/s) takes an Euler step
-//! every 4 at the CI resolution. Crespo et al. write the Verlet step with 2Δtₙ for a step that
-//! is nearly constant; here the span is the true one, t⁽ⁿ⁺¹⁾ − t⁽ⁿ⁻¹⁾ = Δtₙ₋₁ + Δtₙ. For the
-//! acoustic part of the equations (u and ρ driving each other) the central difference is
-//! neutrally stable for ωΔt < 1, where the predictor–corrector grows as 1 + ¼(ωΔt)⁴ per step and
-//! leans on the viscosity; its odd–even mode is what the Euler steps remove.
+//! every 4 at the CI resolution.
 //!
 //! Boundary particles: a wall's density is integrated like the fluid's (dynamic boundary
 //! particles, clamped at ρ0 as in [`crate::monaghan1989`]); a moving body's particles take its
