@@ -32,6 +32,55 @@ pub struct Csf {
     pub curvature: Vec<f64>,
     /// a_s,i of (18) (m/s²).
     pub accel: Vec<[f64; 2]>,
+    /// Fluid particles of each phase before each sorted index ([`PhaseCounts`]).
+    counts: PhaseCounts,
+}
+
+/// Prefix counts of the fluid particles of each phase in sorted order: `before[p][k]` fluid
+/// particles of phase p have sorted index < k. With them a particle learns in O(rows) whether
+/// any fluid of another phase lies in its neighbour rows; if none does, its normal (13) is
+/// exactly zero (every pair of the scan would be skipped), so the scan is not made. In a tank
+/// of water with one oil slick that is nearly every particle.
+#[derive(Clone, Debug, Default)]
+struct PhaseCounts {
+    before: Vec<Vec<u32>>,
+}
+
+impl PhaseCounts {
+    /// Recounts for the current (sorted) particles.
+    fn update(&mut self, ps: &Particles) {
+        let n = ps.len();
+        let phases = ps
+            .phase
+            .iter()
+            .zip(&ps.kind)
+            .filter(|(_, &k)| k == Kind::Fluid)
+            .map(|(&p, _)| p as usize + 1)
+            .max()
+            .unwrap_or(0);
+        self.before.resize_with(phases, Vec::new);
+        for (p, before) in self.before.iter_mut().enumerate() {
+            before.clear();
+            before.reserve(n + 1);
+            let mut c = 0u32;
+            before.push(0);
+            for (&ph, &k) in ps.phase.iter().zip(&ps.kind) {
+                c += u32::from(k == Kind::Fluid && ph as usize == p);
+                before.push(c);
+            }
+        }
+    }
+
+    /// Whether the rows hold a fluid particle of a phase other than `phase`.
+    #[inline]
+    fn other_phase_in(&self, phase: u8, rows: &sph_neighbours::Rows) -> bool {
+        self.before.iter().enumerate().any(|(p, before)| {
+            p != phase as usize
+                && rows
+                    .iter()
+                    .any(|r| r.end > r.start && before[r.end] > before[r.start])
+        })
+    }
 }
 
 /// Colour of a particle: 1 for fluid of phase 0, 0 for other fluid phases.
@@ -56,12 +105,14 @@ pub fn surface_tension<K: Kernel>(
     let n = ps.len();
     let eps = 0.01 / kernel.h();
     // (13)
+    out.counts.update(ps);
+    let counts = &out.counts;
     out.normal.resize(n, [0.0; 2]);
     out.normal
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, ni)| *ni = normal(kernel, ps, cells, i));
+        .for_each(|(i, ni)| *ni = normal(kernel, ps, cells, counts, i));
     // (15)–(16)
     let unit: Vec<Option<[f64; 2]>> = out
         .normal
@@ -84,6 +135,7 @@ pub fn surface_tension<K: Kernel>(
         normal,
         curvature,
         accel,
+        ..
     } = out;
     accel.resize(n, [0.0; 2]);
     accel
@@ -98,19 +150,30 @@ pub fn surface_tension<K: Kernel>(
         });
 }
 
-/// n_i of (13) from the raw colours of the fluid neighbours of other phases (0 for walls).
+/// n_i of (13) from the raw colours of the fluid neighbours of other phases (0 for walls,
+/// and, without a scan, 0 where `counts` say that no other phase is in the rows).
 #[inline(always)]
-fn normal<K: Kernel>(kernel: &K, ps: &Particles, cells: &CellList, i: usize) -> [f64; 2] {
+fn normal<K: Kernel>(
+    kernel: &K,
+    ps: &Particles,
+    cells: &CellList,
+    counts: &PhaseCounts,
+    i: usize,
+) -> [f64; 2] {
     let r2max = kernel.support_radius().powi(2);
     let fluid = |j: usize| ps.kind[j] == Kind::Fluid;
     if !fluid(i) {
+        return [0.0; 2];
+    }
+    let rows = cells.particle_ranges(i);
+    if !counts.other_phase_in(ps.phase[i], &rows) {
         return [0.0; 2];
     }
     let ci = colour(ps.phase[i]);
     let (xi, zi) = (ps.x[i], ps.z[i]);
     let mut nx = 0.0;
     let mut nz = 0.0;
-    for r in cells.particle_ranges(i) {
+    for r in rows {
         for j in r {
             if !fluid(j) || ps.phase[j] == ps.phase[i] {
                 continue;

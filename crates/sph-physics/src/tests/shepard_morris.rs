@@ -153,3 +153,76 @@ fn morris_curvature_of_a_disc_is_one_over_r() {
         );
     }
 }
+
+#[test]
+fn morris_normals_equal_an_all_pairs_sum_where_the_scan_is_skipped_too() {
+    // Three phases in blobs on a jittered lattice, walls below: the normal (13) of the
+    // sweep, which skips the scan where no other phase is in a particle's rows, equals the
+    // sum over all pairs, and is exactly zero where that sum has no term.
+    let mut seed = 5u64;
+    let mut ps = Particles::default();
+    for i in 0..40 {
+        for k in 0..30 {
+            let x = (i as f64 + 0.3 * noise(&mut seed)) * DX;
+            let z = (k as f64 + 0.3 * noise(&mut seed)) * DX;
+            let ph = if (x - 0.3 * 40.0 * DX).hypot(z - 15.0 * DX) < 5.0 * DX {
+                1
+            } else if x > 30.0 * DX && z > 20.0 * DX {
+                2
+            } else {
+                0
+            };
+            ps.push(fluid(
+                x,
+                z,
+                (0.0, 0.0),
+                [1000.0, 800.0, 900.0][ph as usize],
+                ph,
+            ));
+        }
+    }
+    for i in 0..40 {
+        ps.push(wall(i as f64 * DX, -DX, 1000.0));
+    }
+    let kernel = WendlandC2::new(1.3 * DX);
+    let cells = sorted(&mut ps, &kernel);
+    let mut csf = Csf::default();
+    surface_tension(&kernel, 0.1, &ps, &cells, &mut csf);
+    let r2max = kernel.support_radius().powi(2);
+    let colour = |p: u8| f64::from(u8::from(p == 0));
+    let (mut zero, mut nonzero) = (0, 0);
+    for i in 0..ps.len() {
+        let (mut nx, mut nz, mut terms) = (0.0, 0.0, 0);
+        for j in 0..ps.len() {
+            let other = ps.phase[j] != ps.phase[i];
+            if ps.kind[i] != Kind::Fluid || ps.kind[j] != Kind::Fluid || !other {
+                continue;
+            }
+            let (dx, dz) = (ps.x[i] - ps.x[j], ps.z[i] - ps.z[j]);
+            let r2 = dx * dx + dz * dz;
+            if r2 < r2max {
+                let f = kernel.grad_factor_within(r2.sqrt());
+                let s = ps.mass[j] / ps.rho[j] * (colour(ps.phase[j]) - colour(ps.phase[i])) * f;
+                nx += s * dx;
+                nz += s * dz;
+                terms += 1;
+            }
+        }
+        let [gx, gz] = csf.normal[i];
+        if terms == 0 {
+            assert_eq!([gx, gz], [0.0, 0.0], "particle {i}");
+            zero += 1;
+        } else {
+            let scale = nx.hypot(nz).max(1e-300);
+            assert!(
+                (gx - nx).hypot(gz - nz) <= 1e-12 * scale.max(1.0),
+                "particle {i}"
+            );
+            nonzero += u32::from(nx != 0.0 || nz != 0.0);
+        }
+    }
+    assert!(
+        zero > 600 && nonzero > 100,
+        "{zero} without, {nonzero} with a normal"
+    );
+}
