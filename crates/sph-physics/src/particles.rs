@@ -1,7 +1,5 @@
 //! Structure-of-arrays particle storage.
 
-use sph_neighbours::apply_permutation;
-
 /// What a particle is: free fluid, or a boundary particle whose motion is prescribed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u8)]
@@ -45,15 +43,8 @@ macro_rules! particle_arrays {
             /// Integrator state at the start of the step (x, z, vx, vz, rho).
             pub(crate) saved: [Vec<f64>; 5],
             /// Reused buffers of [`Particles::permute`] (no allocation, no page faults per
-            /// sort).
+            /// sort): one per element type, passed from array to array.
             spare: Spare,
-        }
-
-        /// One spare buffer per permuted array.
-        #[derive(Clone, Debug, Default)]
-        struct Spare {
-            $( $p: Vec<$pt>, )*
-            saved: [Vec<f64>; 5],
         }
 
         impl Particles {
@@ -71,21 +62,19 @@ macro_rules! particle_arrays {
                 $( { let $dq = &q; self.$d.push($dinit); } )*
             }
 
-            /// Rearranges every per-position array by `order` (`new[k] = old[order[k]]`), the
-            /// arrays in parallel; the integrator's saved state too if `with_saved` (it is
-            /// stale at the start of a step, where it is about to be overwritten).
+            /// Rearranges every per-position array by `order` (`new[k] = old[order[k]]`), one
+            /// array after the other, each in parallel over particles; the integrator's saved
+            /// state too if `with_saved` (it is stale at the start of a step, where it is about
+            /// to be overwritten). One spare buffer per element type serves every array: each
+            /// array is gathered into it, and its old buffer becomes the spare of the next.
             pub fn permute(&mut self, order: &[u32], with_saved: bool) {
-                use rayon::prelude::*;
                 let Particles { $( $p, )* saved, spare, .. } = self;
-                let mut jobs: Vec<Box<dyn PermuteJob + '_>> = vec![
-                    $( Box::new((&mut *$p, &mut spare.$p)), )*
-                ];
+                $( permute_into($p, order, SpareOf::<$pt>::spare(spare)); )*
                 if with_saved {
-                    for (v, sp) in saved.iter_mut().zip(spare.saved.iter_mut()) {
-                        jobs.push(Box::new((v, sp)));
+                    for v in saved.iter_mut() {
+                        permute_into(v, order, &mut spare.f64s);
                     }
                 }
-                jobs.into_par_iter().for_each(|mut j| j.run(order));
             }
 
             /// Takes the particles at the positions `keep` marks false out of every
@@ -107,9 +96,9 @@ macro_rules! particle_arrays {
             /// sort's spare buffers.
             pub fn heap_bytes(&self) -> usize {
                 let mut n = 0;
-                $( n += bytes(&self.$p) + bytes(&self.spare.$p); )*
+                $( n += bytes(&self.$p); )*
                 $( n += bytes(&self.$d); )*
-                n + self.saved.iter().chain(&self.spare.saved).map(bytes).sum::<usize>()
+                n + self.saved.iter().map(bytes).sum::<usize>() + self.spare.heap_bytes()
             }
 
             /// Calls `f(name, indexing, array)` for every per-particle array, in the order of
@@ -264,16 +253,59 @@ array_from!(f64 => F64, u8 => U8, u16 => U16, u32 => U32, Kind => Kind);
 
 /// One array's permutation, boxed so that arrays of every type go through one parallel
 /// iterator.
-trait PermuteJob: Send {
-    fn run(&mut self, order: &[u32]);
+/// The sort's spare buffers, one per element type of the permuted arrays
+/// ([`Particles::permute`]): with one spare per array they had cost as much memory again as
+/// the arrays themselves.
+#[derive(Clone, Debug, Default)]
+struct Spare {
+    f64s: Vec<f64>,
+    u8s: Vec<u8>,
+    u16s: Vec<u16>,
+    u32s: Vec<u32>,
+    kinds: Vec<Kind>,
 }
 
-impl<T: Copy + Send + Sync> PermuteJob for (&mut Vec<T>, &mut Vec<T>) {
-    fn run(&mut self, order: &[u32]) {
-        if self.0.len() == order.len() {
-            apply_permutation(self.0, order, self.1);
-        }
+impl Spare {
+    fn heap_bytes(&self) -> usize {
+        bytes(&self.f64s)
+            + bytes(&self.u8s)
+            + bytes(&self.u16s)
+            + bytes(&self.u32s)
+            + bytes(&self.kinds)
     }
+}
+
+/// The spare buffer of element type `T`.
+trait SpareOf<T> {
+    fn spare(&mut self) -> &mut Vec<T>;
+}
+
+macro_rules! spare_of {
+    ($($t:ty => $f:ident),*) => {$(
+        impl SpareOf<$t> for Spare {
+            fn spare(&mut self) -> &mut Vec<$t> {
+                &mut self.$f
+            }
+        }
+    )*};
+}
+
+spare_of!(f64 => f64s, u8 => u8s, u16 => u16s, u32 => u32s, Kind => kinds);
+
+/// Gathers `v` by `order` into `spare` in parallel and swaps the two, if `v` has one entry
+/// per particle (the saved state may be empty).
+fn permute_into<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32], spare: &mut Vec<T>) {
+    use rayon::prelude::*;
+    if v.len() != order.len() {
+        return;
+    }
+    let src = &v[..];
+    order
+        .par_iter()
+        .with_min_len(4096)
+        .map(|&k| src[k as usize])
+        .collect_into_vec(spare);
+    std::mem::swap(v, spare);
 }
 
 /// Keeps `v[i]` where `keep[i]`.
