@@ -88,7 +88,7 @@ fn single_phase(
         .flat_map(|d| integrators.iter().map(move |i| (d, i)))
     {
         let mut sets = vec![format!("fluid.dx={dx}"), integ.set()];
-        if let Some(e) = end {
+        if let Some(e) = end.or_else(|| fine_end(dx)) {
             sets.push(format!("time.end={e}"));
         }
         let case = load(root, "bench-dambreak", &sets)?;
@@ -108,6 +108,57 @@ fn single_phase(
                 s.fluid_particle_steps_per_s,
                 s.bytes_per_particle,
                 s.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0
+            );
+            row(table, &line);
+            json.push(serde_json::to_value(&s)?);
+        }
+    }
+    Ok(())
+}
+
+/// Below dx = 0.005 m the column runs the same number of steps as at 0.005 m (its Δt falls
+/// with dx): 0.05 s · dx / 0.005 m, so that the 320 k and 10⁶ particle rows take minutes, not
+/// an hour.
+fn fine_end(dx: f64) -> Option<f64> {
+    (dx < 0.005).then(|| 0.05 * dx / 0.005)
+}
+
+/// The boom case users run (`oil-beach-boom-0`, two phases, laminar viscosity, surface
+/// tension, a paddle and a boom) at dx = 0.05 m to `end` s, for each integrator and thread
+/// count: the wall time per simulated second, and what the README's 10 s case would take.
+fn boom(
+    root: &Path,
+    threads: &[usize],
+    integrators: &[BenchIntegrator],
+    end: f64,
+    table: &mut String,
+    json: &mut Vec<serde_json::Value>,
+) -> Result<()> {
+    let _ = writeln!(
+        table,
+        "\n| boom case, dx = 0.05, to t = {end} s | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | 10 s of it (min) | fluid-particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for &integ in integrators {
+        let sets = vec![
+            "fluid.dx=0.05".to_string(),
+            integ.set(),
+            format!("time.end={end}"),
+        ];
+        let case = load(root, "oil-beach-boom-0", &sets)?;
+        for &th in threads {
+            let s = bench_run(root, &format!("boom-{}-t{th}", integ.name()), &case, th)?;
+            let per_s = s.wall_time_s / s.simulated_time_s;
+            let line = format!(
+                "| oil-beach-boom-0, {} | {th} | {} | {} | {} | {} | {:.2} | {:.1} | {:.1} | {:.3e} |",
+                integ.name(),
+                s.fluid_particles,
+                s.boundary_particles,
+                s.steps,
+                s.force_evaluations,
+                s.wall_time_s,
+                per_s,
+                10.0 * per_s / 60.0,
+                s.fluid_particle_steps_per_s
             );
             row(table, &line);
             json.push(serde_json::to_value(&s)?);
@@ -166,12 +217,16 @@ pub fn run(
     threads: &[usize],
     integrators: &[BenchIntegrator],
     end: Option<f64>,
+    boom_end: f64,
 ) -> Result<bool> {
     let root = crate::validate::root();
     let mut table = String::new();
     let mut json = Vec::new();
     single_phase(&root, dxs, threads, integrators, end, &mut table, &mut json)?;
     two_phase(&root, threads, end, &mut table, &mut json)?;
+    if boom_end > 0.0 {
+        boom(&root, threads, integrators, boom_end, &mut table, &mut json)?;
+    }
     let dir = root.join("target").join("bench");
     write_atomic_string(dir.join("results.md"), &table)?;
     write_atomic_string(

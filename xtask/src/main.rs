@@ -84,8 +84,9 @@ enum Command {
     },
     /// Throughput benchmark on cases/bench-dambreak.ron.
     Bench {
-        /// Particle spacings (m).
-        #[arg(long, value_delimiter = ',', default_values_t = vec![0.02, 0.01, 0.005])]
+        /// Particle spacings (m). Below 0.005 m a run simulates 0.05 s · dx/0.005 m (the same
+        /// number of steps as at 0.005 m), unless --end is given.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![0.02, 0.01, 0.005, 0.0025])]
         dx: Vec<f64>,
         /// Thread counts.
         #[arg(long, value_delimiter = ',', default_values_t = vec![1, 2])]
@@ -96,6 +97,11 @@ enum Command {
         /// End time override (s).
         #[arg(long)]
         end: Option<f64>,
+        /// The boom case's simulated time (s): `cases/oil-beach-boom-0.ron` at dx = 0.05 m
+        /// is run to this time with each integrator and thread count, for its wall time per
+        /// simulated second; 0 leaves it out.
+        #[arg(long, default_value_t = 1.0)]
+        boom_end: f64,
     },
 }
 
@@ -160,7 +166,8 @@ fn main() -> ExitCode {
             threads,
             integrators,
             end,
-        } => bench::run(&dx, &threads, &integrators, end),
+            boom_end,
+        } => bench::run(&dx, &threads, &integrators, end, boom_end),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
