@@ -299,12 +299,19 @@ fn permute_into<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32], spare: &mu
     if v.len() != order.len() {
         return;
     }
+    const CHUNK: usize = 4096;
+    let Some(&first) = v.first() else { return };
+    // In steady state the spare is the previous array's buffer, already of this length.
+    spare.resize(order.len(), first);
     let src = &v[..];
-    order
-        .par_iter()
-        .with_min_len(4096)
-        .map(|&k| src[k as usize])
-        .collect_into_vec(spare);
+    spare
+        .par_chunks_mut(CHUNK)
+        .zip(order.par_chunks(CHUNK))
+        .for_each(|(out, ks)| {
+            for (o, &k) in out.iter_mut().zip(ks) {
+                *o = src[k as usize];
+            }
+        });
     std::mem::swap(v, spare);
 }
 
