@@ -21,7 +21,7 @@ use crate::particles::{Kind, Particles};
 use crate::terms::PostTerm;
 use rayon::prelude::*;
 use sph_kernels::Kernel;
-use sph_neighbours::CellList;
+use sph_neighbours::{CellList, Rows};
 
 /// Scratch and result of the surface-tension sweeps, indexed like the particles.
 #[derive(Clone, Debug, Default)]
@@ -73,7 +73,7 @@ impl PhaseCounts {
 
     /// Whether the rows hold a fluid particle of a phase other than `phase`.
     #[inline]
-    fn other_phase_in(&self, phase: u8, rows: &sph_neighbours::Rows) -> bool {
+    fn other_phase_in(&self, phase: u8, rows: &Rows) -> bool {
         self.before.iter().enumerate().any(|(p, before)| {
             p != phase as usize
                 && rows
@@ -108,11 +108,35 @@ pub fn surface_tension<K: Kernel>(
     out.counts.update(ps);
     let counts = &out.counts;
     out.normal.resize(n, [0.0; 2]);
+    const CHUNK: usize = 256;
     out.normal
-        .par_iter_mut()
+        .par_chunks_mut(CHUNK)
         .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, ni)| *ni = normal(kernel, ps, cells, counts, i));
+        .for_each(|(c, chunk)| {
+            // Consecutive particles of one cell share their rows and, mostly, their phase:
+            // the rows and the test for another phase are made once per (cell, phase).
+            let mut last = (usize::MAX, u8::MAX);
+            let mut rows = Rows::default();
+            let mut other = false;
+            for (k, ni) in chunk.iter_mut().enumerate() {
+                let i = c * CHUNK + k;
+                if ps.kind[i] != Kind::Fluid {
+                    *ni = [0.0; 2];
+                    continue;
+                }
+                let key = (cells.cell_of(i), ps.phase[i]);
+                if key != last {
+                    rows = cells.rows_of(key.0);
+                    other = counts.other_phase_in(key.1, &rows);
+                    last = key;
+                }
+                *ni = if other {
+                    normal(kernel, ps, &rows, i)
+                } else {
+                    [0.0; 2]
+                };
+            }
+        });
     // (15)–(16)
     let unit: Vec<Option<[f64; 2]>> = out
         .normal
@@ -150,30 +174,18 @@ pub fn surface_tension<K: Kernel>(
         });
 }
 
-/// n_i of (13) from the raw colours of the fluid neighbours of other phases (0 for walls,
-/// and, without a scan, 0 where `counts` say that no other phase is in the rows).
+/// n_i of (13) of fluid particle `i` from the raw colours of its fluid neighbours of other
+/// phases in `rows` (walls take no part). The caller skips the particles whose rows hold no
+/// other phase ([`PhaseCounts`]): their normal is zero.
 #[inline(always)]
-fn normal<K: Kernel>(
-    kernel: &K,
-    ps: &Particles,
-    cells: &CellList,
-    counts: &PhaseCounts,
-    i: usize,
-) -> [f64; 2] {
+fn normal<K: Kernel>(kernel: &K, ps: &Particles, rows: &Rows, i: usize) -> [f64; 2] {
     let r2max = kernel.support_radius().powi(2);
     let fluid = |j: usize| ps.kind[j] == Kind::Fluid;
-    if !fluid(i) {
-        return [0.0; 2];
-    }
-    let rows = cells.particle_ranges(i);
-    if !counts.other_phase_in(ps.phase[i], &rows) {
-        return [0.0; 2];
-    }
     let ci = colour(ps.phase[i]);
     let (xi, zi) = (ps.x[i], ps.z[i]);
     let mut nx = 0.0;
     let mut nz = 0.0;
-    for r in rows {
+    for r in rows.iter().cloned() {
         for j in r {
             if !fluid(j) || ps.phase[j] == ps.phase[i] {
                 continue;
