@@ -220,17 +220,24 @@ impl CellList {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.order.resize(n, 0);
-        let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
+        // cell_start[c] serves as cell c's write position: it ends as the start of cell c + 1,
+        // and one shift puts every start back (no per-cell buffer beside it)
         for &k in self.pos_of_id.iter().filter(|&&k| k != u32::MAX) {
             let c = self.keys[k as usize] as usize;
-            self.order[cursor[c] as usize] = k;
-            cursor[c] += 1;
+            self.order[self.cell_start[c] as usize] = k;
+            self.cell_start[c] += 1;
         }
+        self.cell_start.copy_within(0..ncell, 1);
+        self.cell_start[0] = 0;
+        // the cell of each sorted particle, in parallel over particles (not a pass over every
+        // cell: the grid may have several cells per particle)
         self.sorted_cell.resize(n, 0);
-        for c in 0..ncell {
-            let (a, b) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
-            self.sorted_cell[a..b].fill(c as u32);
-        }
+        let (keys, order) = (&self.keys, &self.order);
+        self.sorted_cell
+            .par_iter_mut()
+            .zip(order.par_iter())
+            .with_min_len(4096)
+            .for_each(|(c, &k)| *c = keys[k as usize]);
         &self.order
     }
 
