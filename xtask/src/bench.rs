@@ -12,13 +12,65 @@ use sph_sim::{run as run_case, RunOptions};
 use std::fmt::Write;
 use std::path::Path;
 
-/// Runs `case` on `threads` into `target/bench/<name>` without particle files; its summary.
-fn bench_run(root: &Path, name: &str, case: &Case, threads: usize) -> Result<Summary> {
+/// The machine's CPU time counters (all cores, clock ticks) from the first line of
+/// `/proc/stat`: (busy, idle, steal). None where there is no such file.
+fn cpu_times() -> Option<(u64, u64, u64)> {
+    let stat = std::fs::read_to_string("/proc/stat").ok()?;
+    let v: Vec<u64> = stat
+        .lines()
+        .next()?
+        .split_whitespace()
+        .skip(1)
+        .map(|f| f.parse().unwrap_or(0))
+        .collect();
+    // user nice system idle iowait irq softirq steal ...
+    let idle = v.get(3)? + v.get(4).unwrap_or(&0);
+    let steal = *v.get(7).unwrap_or(&0);
+    let busy = v.iter().take(7).sum::<u64>() - idle;
+    Some((busy, idle, steal))
+}
+
+/// What the machine did during a run: the share of all cores' time that was busy (this run
+/// and anything else) and the share the hypervisor took (steal), in %.
+#[derive(Clone, Copy, Debug)]
+struct Load {
+    busy: f64,
+    steal: f64,
+}
+
+impl Load {
+    fn between(a: Option<(u64, u64, u64)>, b: Option<(u64, u64, u64)>) -> Option<Load> {
+        let ((b0, i0, s0), (b1, i1, s1)) = (a?, b?);
+        let total = (b1 - b0) + (i1 - i0) + (s1 - s0);
+        (total > 0).then(|| Load {
+            busy: 100.0 * (b1 - b0) as f64 / total as f64,
+            steal: 100.0 * (s1 - s0) as f64 / total as f64,
+        })
+    }
+
+    /// "busy %, steal %" for the tables (a 1-thread run alone on 2 cores reads about 50 % busy).
+    fn cell(load: Option<Load>) -> String {
+        load.map_or("n/a".into(), |l| {
+            format!("{:.0} %, {:.0} %", l.busy, l.steal)
+        })
+    }
+}
+
+/// Runs `case` on `threads` into `target/bench/<name>` without particle files; its summary and
+/// the machine's load during it.
+fn bench_run(
+    root: &Path,
+    name: &str,
+    case: &Case,
+    threads: usize,
+) -> Result<(Summary, Option<Load>)> {
     let out = root.join("target").join("bench").join(name);
     let mut opts = RunOptions::new(&out);
     opts.threads = Some(threads);
     opts.write_vtu = false;
-    Ok(run_case(case, &opts, &mut |_| {})?.summary)
+    let before = cpu_times();
+    let summary = run_case(case, &opts, &mut |_| {})?.summary;
+    Ok((summary, Load::between(before, cpu_times())))
 }
 
 /// Loads `cases/<name>.ron` with the overrides `sets`.
@@ -77,11 +129,11 @@ fn single_phase(
 ) -> Result<()> {
     let _ = writeln!(
         table,
-        "| dx (m) | integrator | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) |"
+        "| dx (m) | integrator | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) | machine busy, steal |"
     );
     let _ = writeln!(
         table,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for (&dx, &integ) in dxs
         .iter()
@@ -94,9 +146,9 @@ fn single_phase(
         let case = load(root, "bench-dambreak", &sets)?;
         for &th in threads {
             let tag = format!("dx{dx}-{}-t{th}", integ.name());
-            let s = bench_run(root, &tag, &case, th)?;
+            let (s, load) = bench_run(root, &tag, &case, th)?;
             let line = format!(
-                "| {dx} | {} | {th} | {} | {} | {} | {} | {:.2} | {:.0} | {:.3e} | {:.3e} | {:.0} | {:.0} |",
+                "| {dx} | {} | {th} | {} | {} | {} | {} | {:.2} | {:.0} | {:.3e} | {:.3e} | {:.0} | {:.0} | {} |",
                 integ.name(),
                 s.fluid_particles,
                 s.boundary_particles,
@@ -107,7 +159,8 @@ fn single_phase(
                 s.particle_steps_per_s,
                 s.fluid_particle_steps_per_s,
                 s.bytes_per_particle,
-                s.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0
+                s.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0,
+                Load::cell(load)
             );
             row(table, &line);
             json.push(serde_json::to_value(&s)?);
@@ -136,7 +189,7 @@ fn boom(
 ) -> Result<()> {
     let _ = writeln!(
         table,
-        "\n| boom case, dx = 0.05, to t = {end} s | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | 10 s of it (min) | fluid-particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|"
+        "\n| boom case, dx = 0.05, to t = {end} s | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | 10 s of it (min) | fluid-particle-steps/s | machine busy, steal |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for &integ in integrators {
         let sets = vec![
@@ -146,10 +199,10 @@ fn boom(
         ];
         let case = load(root, "oil-beach-boom-0", &sets)?;
         for &th in threads {
-            let s = bench_run(root, &format!("boom-{}-t{th}", integ.name()), &case, th)?;
+            let (s, load) = bench_run(root, &format!("boom-{}-t{th}", integ.name()), &case, th)?;
             let per_s = s.wall_time_s / s.simulated_time_s;
             let line = format!(
-                "| oil-beach-boom-0, {} | {th} | {} | {} | {} | {} | {:.2} | {:.1} | {:.1} | {:.3e} |",
+                "| oil-beach-boom-0, {} | {th} | {} | {} | {} | {} | {:.2} | {:.1} | {:.1} | {:.3e} | {} |",
                 integ.name(),
                 s.fluid_particles,
                 s.boundary_particles,
@@ -158,7 +211,8 @@ fn boom(
                 s.wall_time_s,
                 per_s,
                 10.0 * per_s / 60.0,
-                s.fluid_particle_steps_per_s
+                s.fluid_particle_steps_per_s,
+                Load::cell(load)
             );
             row(table, &line);
             json.push(serde_json::to_value(&s)?);
@@ -191,7 +245,7 @@ fn two_phase(
         "\n| two-phase case | threads | particles | steps | wall (s) | particle-steps/s | cost per particle-step vs single-phase dx = 0.01 |\n|---|---|---|---|---|---|---|"
     );
     for &th in threads {
-        let s = bench_run(root, &format!("hysing-t{th}"), &hy, th)?;
+        let (s, _) = bench_run(root, &format!("hysing-t{th}"), &hy, th)?;
         let single = json.iter().find(|v| {
             v["threads"].as_u64() == Some(th as u64)
                 && v["fluid_particles"].as_u64() == Some(20000)
@@ -235,4 +289,24 @@ pub fn run(
     )?;
     println!("\n{table}\nwritten to {}", dir.join("results.md").display());
     Ok(true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn load_is_the_share_of_all_cores_time() {
+        // 50 ticks busy, 40 idle, 10 stolen between the two readings
+        let l = Load::between(Some((100, 200, 5)), Some((150, 240, 15))).unwrap();
+        assert!((l.busy - 50.0).abs() < 1e-12 && (l.steal - 10.0).abs() < 1e-12);
+        assert_eq!(Load::cell(Some(l)), "50 %, 10 %");
+        assert!(Load::between(None, Some((1, 1, 1))).is_none());
+        assert!(Load::between(Some((1, 1, 1)), Some((1, 1, 1))).is_none());
+        assert_eq!(Load::cell(None), "n/a");
+        if std::path::Path::new("/proc/stat").exists() {
+            let (b, i, _) = cpu_times().expect("/proc/stat reads");
+            assert!(b + i > 0);
+        }
+    }
 }
