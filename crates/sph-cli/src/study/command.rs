@@ -7,15 +7,28 @@ use anyhow::{anyhow, Result};
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// The particle spacing of `--quick` (m).
+pub const QUICK_DX: f64 = 0.1;
+
 /// The command line of `sph study`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Particle spacing (m); default 0.1 (0.05 with --full).
+    /// Particle spacing (m); default the case files' 0.05 (0.1 with --quick).
     #[arg(long)]
     pub dx: Option<f64>,
-    /// Run at the case files' resolution (dx = 0.05 m, docs/validation.md).
+    /// Run at the case files' resolution (dx = 0.05 m, docs/validation.md): the default, kept
+    /// so that older command lines still work.
     #[arg(long)]
     pub full: bool,
+    /// The quick study: dx = 0.1 m, every case also with the oil released ±dx/2 off in x
+    /// (12 runs; the spread is the answer's sampling uncertainty at that resolution).
+    #[arg(long)]
+    pub quick: bool,
+    /// Time integration of every run: `verlet` (one force evaluation a step, half the wall
+    /// time; docs/validation.md, "Integrators") or `predictor-corrector` (the paper's, two).
+    /// A `--set time.integrator=…` takes precedence.
+    #[arg(long, value_enum, default_value_t = StudyIntegrator::Verlet)]
+    pub integrator: StudyIntegrator,
     /// End time (s); default 10 (the paper's time).
     #[arg(long)]
     pub end: Option<f64>,
@@ -25,7 +38,8 @@ pub struct Args {
     /// Only these cases (file stems, comma-separated; default all four).
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
-    /// Runs at once (default: as many as cores, at most the number of runs).
+    /// Runs at once (default: one at a time on all threads for runs of 20 000 particles or
+    /// more, as at dx = 0.05 m; else as many as threads, at most the number of runs).
     #[arg(long)]
     pub jobs: Option<usize>,
     /// Threads in all (default: all cores).
@@ -50,6 +64,52 @@ pub struct Args {
     pub sets: Vec<String>,
 }
 
+/// Runs of at least this many particles go one at a time on all threads by default.
+const ONE_AT_A_TIME: f64 = 20_000.0;
+
+/// The study's runs at once when `--jobs` is not given: one per thread, except for runs of
+/// [`ONE_AT_A_TIME`] particles or more, which go one at a time with every thread. Measured on
+/// the 2-core development machine (docs/performance.md, "Stop 25"), the dx = 0.05 m boom case
+/// (24 000 particles) runs 1.84 × faster on 2 threads than on one, while two such runs side
+/// by side each ran 1.30 × slower than alone (1.54 × the throughput).
+fn default_jobs(particles: f64, threads: usize) -> usize {
+    if particles >= ONE_AT_A_TIME {
+        1
+    } else {
+        threads
+    }
+}
+
+/// The time integrator of the study's runs (`--integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StudyIntegrator {
+    /// Verlet with the case format's default Euler step every 40 steps.
+    Verlet,
+    /// The paper's predictor–corrector.
+    PredictorCorrector,
+}
+
+impl StudyIntegrator {
+    /// The case field that selects it.
+    fn set(self) -> String {
+        match self {
+            StudyIntegrator::Verlet => format!(
+                "time.integrator=Verlet(euler_every: {})",
+                sph_case::DEFAULT_EULER_EVERY
+            ),
+            StudyIntegrator::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
+        }
+    }
+
+    /// Its name on the study's first line.
+    fn name(self) -> &'static str {
+        match self {
+            StudyIntegrator::Verlet => "Verlet",
+            StudyIntegrator::PredictorCorrector => "predictor-corrector",
+        }
+    }
+}
+
 /// Bad input to `sph study` (an unknown case, a case its options make invalid or too large):
 /// `sph` exits with status 2.
 #[derive(Debug)]
@@ -71,11 +131,15 @@ pub fn main(a: Args) -> Result<bool> {
             .is_file()
             .then_some(here)
     });
-    let dx = match (a.dx, a.full) {
+    let dx = match (a.dx, a.quick) {
         (Some(d), _) => d,
-        (None, true) => read_study_case(cases_dir.as_deref(), 0)?.0.fluid.dx,
-        (None, false) => 0.1,
+        (None, true) => QUICK_DX,
+        (None, false) => read_study_case(cases_dir.as_deref(), 0)?.0.fluid.dx,
     };
+    // the integrator first, so that the user's own --set of it wins
+    let sets: Vec<String> = std::iter::once(a.integrator.set())
+        .chain(a.sets.iter().cloned())
+        .collect();
     let cases: Vec<usize> = if a.cases.is_empty() {
         (0..CASES.len()).collect()
     } else {
@@ -93,7 +157,7 @@ pub fn main(a: Args) -> Result<bool> {
     };
     let cores = crate::jobs::cores();
     let threads = a.threads.unwrap_or(cores).max(1);
-    let shifts = if a.shifts {
+    let shifts = if a.shifts || a.quick {
         vec![0.0, -0.5, 0.5]
     } else {
         vec![0.0]
@@ -106,10 +170,13 @@ pub fn main(a: Args) -> Result<bool> {
     });
     let limits = a.limits.limits();
     // every run's case is checked before any starts: a refused one stops the study at once
+    let mut largest = 0.0f64;
     for &k in &cases {
         for &s in &shifts {
-            load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &a.sets, &limits)
+            let case = load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &sets, &limits)
                 .map_err(|e| anyhow!(Refused(format!("{e:#}"))))?;
+            let e = sph_case::Estimate::of(&case);
+            largest = largest.max(e.fluid_particles + e.boundary_particles);
         }
     }
     let opts = StudyOptions {
@@ -117,17 +184,21 @@ pub fn main(a: Args) -> Result<bool> {
         end: a.end,
         shifts,
         cases,
-        jobs: a.jobs.unwrap_or(threads).min(n_runs),
+        jobs: a
+            .jobs
+            .unwrap_or_else(|| default_jobs(largest, threads))
+            .min(n_runs),
         threads,
         cases_dir,
         out: out.clone(),
         vtu: !a.no_vtu,
         render: !a.no_vtu,
         limits,
-        sets: a.sets.clone(),
+        sets,
     };
     eprintln!(
-        "boom study: {n_runs} runs at dx = {dx} m, {} at once, into {}",
+        "boom study: {n_runs} runs at dx = {dx} m ({}), {} at once, into {}",
+        a.integrator.name(),
         opts.jobs,
         out.display()
     );
@@ -149,4 +220,36 @@ pub fn main(a: Args) -> Result<bool> {
         out.display()
     );
     Ok(rows.iter().all(|(_, r)| r.is_ok()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn large_runs_go_one_at_a_time_small_ones_side_by_side() {
+        assert_eq!(default_jobs(23_991.0, 2), 1);
+        assert_eq!(default_jobs(6_677.0, 2), 2);
+        assert_eq!(default_jobs(6_677.0, 1), 1);
+    }
+
+    #[test]
+    fn the_study_integrator_is_a_case_field() {
+        let (case, _) = read_study_case(None, 0).expect("the built-in study case");
+        for (i, want) in [
+            (
+                StudyIntegrator::Verlet,
+                sph_case::Integrator::Verlet {
+                    euler_every: sph_case::DEFAULT_EULER_EVERY,
+                },
+            ),
+            (
+                StudyIntegrator::PredictorCorrector,
+                sph_case::Integrator::PredictorCorrector,
+            ),
+        ] {
+            let c = sph_case::apply_overrides(&case, &[i.set()]).expect("a valid --set");
+            assert_eq!(c.time.integrator, want, "{}", i.set());
+        }
+    }
 }
