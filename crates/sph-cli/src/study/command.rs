@@ -38,8 +38,8 @@ pub struct Args {
     /// Only these cases (file stems, comma-separated; default all four).
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
-    /// Runs at once (default: one at a time on all threads for runs of 20 000 particles or
-    /// more, as at dx = 0.05 m; else as many as threads, at most the number of runs).
+    /// Runs at once (default: as many as threads, at most the number of runs; side by side the
+    /// four dx = 0.05 m runs took 934 s on 2 cores, one at a time on both about 984 s).
     #[arg(long)]
     pub jobs: Option<usize>,
     /// Threads in all (default: all cores).
@@ -62,22 +62,6 @@ pub struct Args {
     /// `--set 'time.integrator=Verlet(euler_every: 40)'`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub sets: Vec<String>,
-}
-
-/// Runs of at least this many particles go one at a time on all threads by default.
-const ONE_AT_A_TIME: f64 = 20_000.0;
-
-/// The study's runs at once when `--jobs` is not given: one per thread, except for runs of
-/// [`ONE_AT_A_TIME`] particles or more, which go one at a time with every thread. Measured on
-/// the 2-core development machine (docs/performance.md, "Stop 25"), the dx = 0.05 m boom case
-/// (24 000 particles) runs 1.84 × faster on 2 threads than on one, while two such runs side
-/// by side each ran 1.30 × slower than alone (1.54 × the throughput).
-fn default_jobs(particles: f64, threads: usize) -> usize {
-    if particles >= ONE_AT_A_TIME {
-        1
-    } else {
-        threads
-    }
 }
 
 /// The time integrator of the study's runs (`--integrator`).
@@ -170,13 +154,10 @@ pub fn main(a: Args) -> Result<bool> {
     });
     let limits = a.limits.limits();
     // every run's case is checked before any starts: a refused one stops the study at once
-    let mut largest = 0.0f64;
     for &k in &cases {
         for &s in &shifts {
-            let case = load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &sets, &limits)
+            load_study_case(cases_dir.as_deref(), k, dx, s, a.end, &sets, &limits)
                 .map_err(|e| anyhow!(Refused(format!("{e:#}"))))?;
-            let e = sph_case::Estimate::of(&case);
-            largest = largest.max(e.fluid_particles + e.boundary_particles);
         }
     }
     let opts = StudyOptions {
@@ -184,10 +165,7 @@ pub fn main(a: Args) -> Result<bool> {
         end: a.end,
         shifts,
         cases,
-        jobs: a
-            .jobs
-            .unwrap_or_else(|| default_jobs(largest, threads))
-            .min(n_runs),
+        jobs: a.jobs.unwrap_or(threads).min(n_runs),
         threads,
         cases_dir,
         out: out.clone(),
@@ -225,13 +203,6 @@ pub fn main(a: Args) -> Result<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn large_runs_go_one_at_a_time_small_ones_side_by_side() {
-        assert_eq!(default_jobs(23_991.0, 2), 1);
-        assert_eq!(default_jobs(6_677.0, 2), 2);
-        assert_eq!(default_jobs(6_677.0, 1), 1);
-    }
 
     #[test]
     fn the_study_integrator_is_a_case_field() {
