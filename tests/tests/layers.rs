@@ -29,7 +29,7 @@ const SIM_LEVELS: [&[&str]; 6] = [
 
 /// The modules of `sph-cli`, by level.
 const CLI_LEVELS: [&[&str]; 3] = [
-    &["jobs", "progress", "plot", "check", "limits"],
+    &["jobs", "progress", "plot", "check", "limits", "integrator"],
     &["render", "sweep"],
     &["study"],
 ];

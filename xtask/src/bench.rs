@@ -6,6 +6,7 @@
 use crate::validate::with_sets;
 use anyhow::Result;
 use sph_case::{load_case, Case};
+use sph_cli::integrator::IntegratorArg;
 use sph_sim::output::atomic::write_atomic_string;
 use sph_sim::output::summary::Summary;
 use sph_sim::{run as run_case, RunOptions};
@@ -80,37 +81,6 @@ fn load(root: &Path, name: &str, sets: &[String]) -> Result<Case> {
     with_sets(&base, sets)
 }
 
-/// An integrator the benchmark times (`--integrators`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum BenchIntegrator {
-    /// The predictor–corrector (two force evaluations a step).
-    PredictorCorrector,
-    /// Verlet with the case format's default Euler step every 40 (one force evaluation a
-    /// step).
-    Verlet,
-}
-
-impl BenchIntegrator {
-    /// The `--set` that selects it.
-    fn set(self) -> String {
-        match self {
-            BenchIntegrator::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
-            BenchIntegrator::Verlet => format!(
-                "time.integrator=Verlet(euler_every: {})",
-                sph_case::DEFAULT_EULER_EVERY
-            ),
-        }
-    }
-
-    /// Its name in the tables.
-    fn name(self) -> &'static str {
-        match self {
-            BenchIntegrator::PredictorCorrector => "predictor-corrector",
-            BenchIntegrator::Verlet => "Verlet",
-        }
-    }
-}
-
 /// Prints a row and adds it to the table.
 fn row(table: &mut String, line: &str) {
     println!("{line}");
@@ -122,7 +92,7 @@ fn single_phase(
     root: &Path,
     dxs: &[f64],
     threads: &[usize],
-    integrators: &[BenchIntegrator],
+    integrators: &[IntegratorArg],
     end: Option<f64>,
     table: &mut String,
     json: &mut Vec<serde_json::Value>,
@@ -182,7 +152,7 @@ fn fine_end(dx: f64) -> Option<f64> {
 fn boom(
     root: &Path,
     threads: &[usize],
-    integrators: &[BenchIntegrator],
+    integrators: &[IntegratorArg],
     end: f64,
     table: &mut String,
     json: &mut Vec<serde_json::Value>,
@@ -269,7 +239,7 @@ fn two_phase(
 pub fn run(
     dxs: &[f64],
     threads: &[usize],
-    integrators: &[BenchIntegrator],
+    integrators: &[IntegratorArg],
     end: Option<f64>,
     boom_end: f64,
 ) -> Result<bool> {

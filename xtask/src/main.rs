@@ -92,8 +92,8 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_values_t = vec![1, 2])]
         threads: Vec<usize>,
         /// Integrators to time.
-        #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![bench::BenchIntegrator::PredictorCorrector, bench::BenchIntegrator::Verlet])]
-        integrators: Vec<bench::BenchIntegrator>,
+        #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![sph_cli::integrator::IntegratorArg::PredictorCorrector, sph_cli::integrator::IntegratorArg::Verlet])]
+        integrators: Vec<sph_cli::integrator::IntegratorArg>,
         /// End time override (s).
         #[arg(long)]
         end: Option<f64>,

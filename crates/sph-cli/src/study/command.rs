@@ -3,6 +3,7 @@
 use super::{
     load_study_case, read_study_case, run_study, table, write_outputs, StudyOptions, CASES,
 };
+use crate::integrator::IntegratorArg;
 use anyhow::{anyhow, Result};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -27,8 +28,8 @@ pub struct Args {
     /// Time integration of every run: `verlet` (one force evaluation a step, half the wall
     /// time; docs/validation.md, "Integrators") or `predictor-corrector` (the paper's, two).
     /// A `--set time.integrator=…` takes precedence.
-    #[arg(long, value_enum, default_value_t = StudyIntegrator::Verlet)]
-    pub integrator: StudyIntegrator,
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Verlet)]
+    pub integrator: IntegratorArg,
     /// End time (s); default 10 (the paper's time).
     #[arg(long)]
     pub end: Option<f64>,
@@ -62,36 +63,6 @@ pub struct Args {
     /// `--set 'time.integrator=Verlet(euler_every: 40)'`.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub sets: Vec<String>,
-}
-
-/// The time integrator of the study's runs (`--integrator`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum StudyIntegrator {
-    /// Verlet with the case format's default Euler step every 40 steps.
-    Verlet,
-    /// The paper's predictor–corrector.
-    PredictorCorrector,
-}
-
-impl StudyIntegrator {
-    /// The case field that selects it.
-    fn set(self) -> String {
-        match self {
-            StudyIntegrator::Verlet => format!(
-                "time.integrator=Verlet(euler_every: {})",
-                sph_case::DEFAULT_EULER_EVERY
-            ),
-            StudyIntegrator::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
-        }
-    }
-
-    /// Its name on the study's first line.
-    fn name(self) -> &'static str {
-        match self {
-            StudyIntegrator::Verlet => "Verlet",
-            StudyIntegrator::PredictorCorrector => "predictor-corrector",
-        }
-    }
 }
 
 /// Bad input to `sph study` (an unknown case, a case its options make invalid or too large):
@@ -205,17 +176,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_study_integrator_is_a_case_field() {
+    fn each_integrator_choice_sets_the_case_field_it_names() {
         let (case, _) = read_study_case(None, 0).expect("the built-in study case");
         for (i, want) in [
             (
-                StudyIntegrator::Verlet,
+                IntegratorArg::Verlet,
                 sph_case::Integrator::Verlet {
                     euler_every: sph_case::DEFAULT_EULER_EVERY,
                 },
             ),
             (
-                StudyIntegrator::PredictorCorrector,
+                IntegratorArg::PredictorCorrector,
                 sph_case::Integrator::PredictorCorrector,
             ),
         ] {
