@@ -6,7 +6,9 @@
 //!   fluid and wall neighbours ([`Continuity`]);
 //! - the pressure gradient of the momentum equation (6): the bracket's
 //!   m_j (P_i + P_j)/(ρ_i ρ_j), computed as (P_i V_j + P_j V_j)/ρ_i from the packed V_j and
-//!   P_j V_j, so the loop multiplies instead of dividing ([`PressureGradient`]).
+//!   P_j V_j, so the loop multiplies instead of dividing ([`PressureGradient`]); with tensile
+//!   control ([`crate::sun2018`]) P_i there is replaced by the particle's signed pressure, a
+//!   choice made once per particle, not per pair.
 
 use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
 
@@ -33,31 +35,42 @@ impl PairTerm for Continuity {
 
 /// The pressure part of the bracket of (6), for fluid and wall neighbours alike.
 #[derive(Clone, Copy, Debug)]
-pub struct PressureGradient;
+pub struct PressureGradient {
+    /// Tensile control ([`crate::sun2018`]): P_i of the bracket is
+    /// [`crate::sun2018::signed_pressure`] of the particle.
+    pub tensile_control: bool,
+}
 
 impl PressureGradient {
-    /// m_j (P_i + P_j)/(ρ_i ρ_j) as (P_i V_j + P_j V_j)/ρ_i.
+    /// m_j (P'_i + P_j)/(ρ_i ρ_j) as (P'_i V_j + P_j V_j)/ρ_i, P'_i = `own`.
     #[inline(always)]
-    fn add(h: &Home, p: &Pair, b: &mut Bracket) {
-        let m = (h.p * p.q.vol + p.q.pvol) * h.nb.inv_rho;
+    fn add(own: f64, h: &Home, p: &Pair, b: &mut Bracket) {
+        let m = (own * p.q.vol + p.q.pvol) * h.nb.inv_rho;
         b.pressure = m;
         b.total += m;
     }
 }
 
 impl PairTerm for PressureGradient {
-    type Own = ();
+    /// P'_i: P_i, or its signed pressure under tensile control.
+    type Own = f64;
 
     #[inline(always)]
-    fn own(&self, _: &Home) {}
-
-    #[inline(always)]
-    fn fluid_pair(&self, _: &(), h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
-        Self::add(h, p, b);
+    fn own(&self, h: &Home) -> f64 {
+        if self.tensile_control {
+            crate::sun2018::signed_pressure(h.p, h.nb.flags)
+        } else {
+            h.p
+        }
     }
 
     #[inline(always)]
-    fn wall_pair(&self, _: &(), h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
-        Self::add(h, p, b);
+    fn fluid_pair(&self, own: &f64, h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
+        Self::add(*own, h, p, b);
+    }
+
+    #[inline(always)]
+    fn wall_pair(&self, own: &f64, h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
+        Self::add(*own, h, p, b);
     }
 }

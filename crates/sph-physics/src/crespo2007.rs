@@ -17,16 +17,32 @@ use crate::terms::{Home, PairTerm};
 use sph_kernels::Kernel;
 use sph_neighbours::Rows;
 
-/// The dynamic-boundary wall model: boundary particles gather (5').
+/// The dynamic-boundary wall model: boundary particles are neighbours of the pressure and
+/// viscosity terms and gather (5').
 #[derive(Clone, Copy, Debug)]
-pub struct DynamicWalls;
+pub struct DynamicWalls {
+    /// Boundary particles gather (5'): true for dynamic boundary particles; false where their
+    /// density is set from the fluid before each evaluation instead (the modified dynamic
+    /// walls of [`crate::english2021`], [`crate::english2021::MODIFIED_DYNAMIC_WALLS`]). One
+    /// compiled loop serves both: the choice is made once per boundary particle.
+    pub continuity: bool,
+}
+
+impl DynamicWalls {
+    /// Dynamic boundary particles (Crespo et al. 2007).
+    pub const DYNAMIC: DynamicWalls = DynamicWalls { continuity: true };
+}
 
 impl PairTerm for DynamicWalls {
-    const WALL_CONTINUITY: bool = true;
     type Own = ();
 
     #[inline(always)]
     fn own(&self, _: &Home) {}
+
+    #[inline(always)]
+    fn wall_continuity(&self) -> bool {
+        self.continuity
+    }
 }
 
 /// The rates [0, 0, dρ/dt, max visc speed] of boundary particle `me` from its neighbour rows

@@ -37,7 +37,7 @@
 //! a wall in tension would pull the fluid onto it, and near a splash, where few particles
 //! are sampled, the linear extrapolation can overshoot far into tension (the dam break at the
 //! paper's h diverged within 0.33 s without this bound). Boundary particles keep their body's velocity (English et al.'s scheme);
-//! their density is not integrated ([`ModifiedDynamicWalls`] gathers no continuity).
+//! their density is not integrated ([`MODIFIED_DYNAMIC_WALLS`] gathers no continuity).
 
 use crate::monaghan2003::Poses;
 use crate::params::Params;
@@ -49,15 +49,8 @@ use sph_neighbours::CellList;
 /// The modified dynamic wall model in the pair loop: boundary particles are neighbours of the
 /// pressure and viscosity terms as with dynamic boundary particles, but gather no continuity
 /// (their density is set from the fluid before each force evaluation, by the solver).
-#[derive(Clone, Copy, Debug)]
-pub struct ModifiedDynamicWalls;
-
-impl crate::terms::PairTerm for ModifiedDynamicWalls {
-    type Own = ();
-
-    #[inline(always)]
-    fn own(&self, _: &crate::terms::Home) {}
-}
+pub const MODIFIED_DYNAMIC_WALLS: crate::crespo2007::DynamicWalls =
+    crate::crespo2007::DynamicWalls { continuity: false };
 
 /// Below this |det| of the correction matrix, the zeroth-order (Shepard) value is used.
 pub const DETERMINANT_LIMIT: f64 = 1e-3;

@@ -251,7 +251,7 @@ impl<'a, K: Kernel, T: PairTerm> Loop<'a, K, T> {
     fn particle(&self, i: usize, ranges: &Rows) -> [f64; 4] {
         let me = &self.nb[i];
         if me.wall {
-            if !T::WALL_CONTINUITY {
+            if !self.terms.wall_continuity() {
                 return [0.0; 4];
             }
             return boundary_continuity(

@@ -7,7 +7,7 @@
 //! `Continuity`, `PressureGradient`), [`monaghan1992`] (`ArtificialViscosity`),
 //! [`monaghan2005`] (`LaminarViscosity`, eq. 7), [`grenier2009`] (`InterfaceTerm`, eq. 8),
 //! [`crespo2007`] (`DynamicWalls`, dynamic boundary particles), [`english2021`]
-//! (`ModifiedDynamicWalls`, their density from ghost nodes in the fluid), [`monaghan_kos1999`]
+//! (`MODIFIED_DYNAMIC_WALLS`, their density from ghost nodes in the fluid), [`monaghan_kos1999`]
 //! (`RepulsiveWalls`), [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density
 //! diffusion), [`morris2000`] (surface tension, eq. 9–18, a post-pass term), [`tait`]
 //! (eq. 19), [`shepard`] (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24,

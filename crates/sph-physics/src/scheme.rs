@@ -1,7 +1,11 @@
 //! The one place where [`Params`] pick the terms: [`with_scheme`] assembles the tuple of
 //! [`PairTerm`]s and the [`PostTerm`]s of a case and hands them, typed, to a
 //! [`SchemeUser`], so that the pair loop is compiled once per combination with no dynamic
-//! dispatch and no per-pair test of an option.
+//! dispatch and no per-pair test of an option. Options that change no pair's arithmetic are
+//! plain fields instead, read once per particle, so that they add no combination to compile
+//! (each costs about 0.3 s of the release build): tensile control (P_i of the pressure
+//! gradient) and whether boundary particles gather continuity (dynamic against modified
+//! dynamic walls).
 //!
 //! Every scheme has, in this order (the floating-point order of the bracket of eq. 6):
 //! the CFL signal speed, continuity (5'), pressure gradient (6) (or its tensile-controlled
@@ -11,7 +15,7 @@
 
 use crate::colagrossi_landrini2003::{Continuity, PressureGradient};
 use crate::crespo2007::DynamicWalls;
-use crate::english2021::ModifiedDynamicWalls;
+use crate::english2021::MODIFIED_DYNAMIC_WALLS;
 use crate::fourtakas2019::Fourtakas;
 use crate::grenier2009::InterfaceTerm;
 use crate::molteni_colagrossi2009::MolteniColagrossi;
@@ -21,7 +25,6 @@ use crate::monaghan2005::LaminarViscosity;
 use crate::monaghan_kos1999::RepulsiveWalls;
 use crate::morris2000::MorrisSurfaceTension;
 use crate::params::{DensityDiffusion, Params, ViscosityKind, WallModel};
-use crate::sun2018::TensileControl;
 use crate::terms::{PairTerm, PostTerm};
 
 /// Something run with a case's scheme (the force evaluation; a test; a future backend).
@@ -34,11 +37,10 @@ pub trait SchemeUser {
 
 /// Assembles the scheme of `params` and runs `user` with it.
 pub fn with_scheme<U: SchemeUser>(params: &Params, user: U) -> U::Output {
-    if params.tensile_control {
-        viscosity(params, user, TensileControl)
-    } else {
-        viscosity(params, user, PressureGradient)
-    }
+    let pressure = PressureGradient {
+        tensile_control: params.tensile_control,
+    };
+    viscosity(params, user, pressure)
 }
 
 /// Adds the viscosity to the base terms with the pressure gradient `pressure`.
@@ -62,8 +64,8 @@ fn viscosity<U: SchemeUser, G: PairTerm>(params: &Params, user: U, pressure: G) 
 /// Adds the wall model.
 fn walls<U: SchemeUser, T: PairTerm>(params: &Params, user: U, terms: T) -> U::Output {
     match params.walls {
-        WallModel::Dynamic => diffusion(params, user, (terms, DynamicWalls)),
-        WallModel::ModifiedDynamic => diffusion(params, user, (terms, ModifiedDynamicWalls)),
+        WallModel::Dynamic => diffusion(params, user, (terms, DynamicWalls::DYNAMIC)),
+        WallModel::ModifiedDynamic => diffusion(params, user, (terms, MODIFIED_DYNAMIC_WALLS)),
         WallModel::Repulsive {
             still_water_level,
             depth,
@@ -103,7 +105,7 @@ mod tests {
                 std::any::type_name::<(T, P)>().to_string(),
                 T::NEEDS_RHO_MEAN,
                 T::TAKES_WALL_PAIRS,
-                T::WALL_CONTINUITY,
+                terms.wall_continuity(),
                 terms.dt_limit().min(post.dt_limit()),
             )
         }
@@ -119,6 +121,11 @@ mod tests {
         assert!(name.contains("ArtificialViscosity") && name.contains("DynamicWalls"));
         assert!(!name.contains("Molteni") && !name.contains("Fourtakas"));
         assert!(rho_mean && !takes && dbc && dt == f64::INFINITY);
+
+        // modified dynamic walls: the same compiled loop, no continuity on the walls
+        p.walls = WallModel::ModifiedDynamic;
+        let (name_m, _, takes, dbc, _) = with_scheme(&p, Describe);
+        assert!(name_m == name && !takes && !dbc);
 
         p.viscosity = ViscosityKind::Laminar;
         p.walls = WallModel::Repulsive {

@@ -12,24 +12,12 @@
 //! surface included, the symmetric, momentum-conserving form of eq. (6) is kept. The
 //! difference form carries no error proportional to the absolute pressure, so neither needs
 //! a background pressure.
+//!
+//! The difference form is applied by [`crate::colagrossi_landrini2003::PressureGradient`]
+//! with `tensile_control` on: it takes [`signed_pressure`] of the particle as its P_i, once
+//! per particle (the pair arithmetic is the same, so one compiled loop serves both forms).
 
 use crate::particles::flags;
-use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
-
-/// The pressure part of the bracket of (6) with tensile control, for fluid and wall
-/// neighbours alike (in place of [`crate::colagrossi_landrini2003::PressureGradient`]).
-#[derive(Clone, Copy, Debug)]
-pub struct TensileControl;
-
-impl TensileControl {
-    /// m_j (±P_i + P_j)/(ρ_i ρ_j) as (P'_i V_j + P_j V_j)/ρ_i, P'_i = `own`.
-    #[inline(always)]
-    fn add(own: f64, h: &Home, p: &Pair, b: &mut Bracket) {
-        let m = (own * p.q.vol + p.q.pvol) * h.nb.inv_rho;
-        b.pressure = m;
-        b.total += m;
-    }
-}
 
 /// P'_i: −P_i where the difference form applies, else P_i.
 pub fn signed_pressure(p: f64, flags: u8) -> f64 {
@@ -37,25 +25,6 @@ pub fn signed_pressure(p: f64, flags: u8) -> f64 {
         -p
     } else {
         p
-    }
-}
-
-impl PairTerm for TensileControl {
-    type Own = f64;
-
-    #[inline(always)]
-    fn own(&self, h: &Home) -> f64 {
-        signed_pressure(h.p, h.nb.flags)
-    }
-
-    #[inline(always)]
-    fn fluid_pair(&self, own: &f64, h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
-        Self::add(*own, h, p, b);
-    }
-
-    #[inline(always)]
-    fn wall_pair(&self, own: &f64, h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
-        Self::add(*own, h, p, b);
     }
 }
 

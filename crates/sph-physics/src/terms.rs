@@ -101,9 +101,6 @@ pub trait PairTerm: Sync {
     /// The term takes over every fluid–wall pair (a wall model such as repulsive walls): such
     /// pairs go to [`PairTerm::taken_wall_pair`] of all terms and to nothing else.
     const TAKES_WALL_PAIRS: bool = false;
-    /// Boundary particles gather a continuity rate (dynamic boundary particles); otherwise
-    /// their rates are zero.
-    const WALL_CONTINUITY: bool = false;
     /// What the term precomputes once per particle i (phase constants, ...).
     type Own: Copy;
 
@@ -142,6 +139,12 @@ pub trait PairTerm: Sync {
     fn dt_limit(&self) -> f64 {
         f64::INFINITY
     }
+
+    /// Boundary particles gather a continuity rate (dynamic boundary particles); otherwise
+    /// their rates are zero. Asked once per boundary particle, not per pair.
+    fn wall_continuity(&self) -> bool {
+        false
+    }
 }
 
 macro_rules! tuple_terms {
@@ -149,7 +152,6 @@ macro_rules! tuple_terms {
         impl<$($t: PairTerm),+> PairTerm for ($($t,)+) {
             const NEEDS_RHO_MEAN: bool = $($t::NEEDS_RHO_MEAN)||+;
             const TAKES_WALL_PAIRS: bool = $($t::TAKES_WALL_PAIRS)||+;
-            const WALL_CONTINUITY: bool = $($t::WALL_CONTINUITY)||+;
             type Own = ($($t::Own,)+);
 
             #[inline(always)]
@@ -174,6 +176,11 @@ macro_rules! tuple_terms {
 
             fn dt_limit(&self) -> f64 {
                 f64::INFINITY $(.min(self.$k.dt_limit()))+
+            }
+
+            #[inline(always)]
+            fn wall_continuity(&self) -> bool {
+                false $(|| self.$k.wall_continuity())+
             }
         }
     };
@@ -263,7 +270,12 @@ mod tests {
         let order = cells.sort(&ps.x, &ps.z, &ps.id).to_vec();
         ps.permute(&order, false);
         let (mut rates, mut nb) = (Rates::default(), Vec::new());
-        let terms = (PressureGradient, CountNeighbours);
+        let terms = (
+            PressureGradient {
+                tensile_control: false,
+            },
+            CountNeighbours,
+        );
         pair_loop(&kernel, &p, &ps, &cells, &mut rates, &mut nb, &terms);
         // Support 2h = 2.6 Δx: 21 lattice points (itself, 4 at 1, 4 at √2, 4 at 2, 8 at √5);
         // 8 in the quarter plane of a corner.
