@@ -25,7 +25,7 @@
 //! second root grows as 1 + μΔt per step); only the Euler steps stop it. The laminar
 //! viscosity's fastest mode has μ ≈ 16ν/h² (the bound behind its Δt ≤ 0.125 h²/ν,
 //! model.md §2), the artificial viscosity's ν = αhc0/8; so the steps between Euler steps are
-//! at most h²/(16 ν Δt) ([`cycle_length`]), which keeps that growth within e per cycle. Water
+//! at most h²/(16 ν Δt) (`cycle_length`), which keeps that growth within e per cycle. Water
 //! (ν = 10⁻⁶ m²/s) never comes near it; the Laplace droplet (ν = 0.05 m²/s) takes an Euler step
 //! every 4 at the CI resolution.
 //!
