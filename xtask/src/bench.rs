@@ -109,6 +109,7 @@ fn single_phase(
         .iter()
         .flat_map(|d| integrators.iter().map(move |i| (d, i)))
     {
+        let integ = integ.integrator();
         let mut sets = vec![format!("fluid.dx={dx}"), integ.set()];
         if let Some(e) = end.or_else(|| fine_end(dx)) {
             sets.push(format!("time.end={e}"));
@@ -162,6 +163,7 @@ fn boom(
         "\n| boom case, dx = 0.05, to t = {end} s | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | 10 s of it (min) | fluid-particle-steps/s | machine busy, steal |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for &integ in integrators {
+        let integ = integ.integrator();
         let sets = vec![
             "fluid.dx=0.05".to_string(),
             integ.set(),

@@ -10,6 +10,7 @@ mod converge;
 mod validate;
 
 use clap::{Parser, Subcommand};
+use sph_cli::integrator::IntegratorArg;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -92,8 +93,8 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_values_t = vec![1, 2])]
         threads: Vec<usize>,
         /// Integrators to time.
-        #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![sph_cli::integrator::IntegratorArg::PredictorCorrector, sph_cli::integrator::IntegratorArg::Verlet])]
-        integrators: Vec<sph_cli::integrator::IntegratorArg>,
+        #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![IntegratorArg::PredictorCorrector, IntegratorArg::Verlet])]
+        integrators: Vec<IntegratorArg>,
         /// End time override (s).
         #[arg(long)]
         end: Option<f64>,

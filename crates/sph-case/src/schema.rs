@@ -138,15 +138,31 @@ impl Integrator {
         }
     }
 
+    /// Its name in tables and on a command's first line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::PredictorCorrector => "predictor-corrector",
+            Integrator::Verlet { .. } => "Verlet",
+        }
+    }
+
+    /// The override (`sph run --set FIELD=VALUE`) that selects it, in the case format's own
+    /// syntax (the value is serialised, not spelled out).
+    pub fn set(self) -> String {
+        let value = ron::ser::to_string(&self).expect("a unit or one-field variant serialises");
+        format!("time.integrator={value}")
+    }
+
     /// One line for `sph check`.
     pub fn describe(self) -> String {
         match self {
             Integrator::PredictorCorrector => {
-                "predictor-corrector, 2 force evaluations a step".to_string()
+                format!("{}, 2 force evaluations a step", self.name())
             }
-            Integrator::Verlet { euler_every } => {
-                format!("Verlet, 1 force evaluation a step, an Euler step every {euler_every}")
-            }
+            Integrator::Verlet { euler_every } => format!(
+                "{}, 1 force evaluation a step, an Euler step every {euler_every}",
+                self.name()
+            ),
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The time integrator as a command-line choice (`sph study --integrator`, `cargo xtask bench
-//! --integrators`): one `--set` of the case field `time.integrator` each.
+//! --integrators`): one value of the case field `time.integrator` each (its name and its
+//! `--set` are [`sph_case::Integrator`]'s).
 
 /// A time integrator a command runs its cases with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -12,22 +13,13 @@ pub enum IntegratorArg {
 }
 
 impl IntegratorArg {
-    /// The `--set FIELD=VALUE` (`sph run --set`) that selects it.
-    pub fn set(self) -> String {
+    /// The case field's value it stands for.
+    pub fn integrator(self) -> sph_case::Integrator {
         match self {
-            IntegratorArg::Verlet => format!(
-                "time.integrator=Verlet(euler_every: {})",
-                sph_case::DEFAULT_EULER_EVERY
-            ),
-            IntegratorArg::PredictorCorrector => "time.integrator=PredictorCorrector".into(),
-        }
-    }
-
-    /// Its name in tables and on a study's first line.
-    pub fn name(self) -> &'static str {
-        match self {
-            IntegratorArg::Verlet => "Verlet",
-            IntegratorArg::PredictorCorrector => "predictor-corrector",
+            IntegratorArg::Verlet => sph_case::Integrator::Verlet {
+                euler_every: sph_case::DEFAULT_EULER_EVERY,
+            },
+            IntegratorArg::PredictorCorrector => sph_case::Integrator::PredictorCorrector,
         }
     }
 }

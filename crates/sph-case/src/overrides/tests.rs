@@ -295,3 +295,14 @@ fn dotted_names_of_points() {
         .iter()
         .any(|(p, _)| p.starts_with("fluid.blocks.2.points.")));
 }
+
+#[test]
+fn an_integrator_s_set_selects_it() {
+    for want in [
+        Integrator::PredictorCorrector,
+        Integrator::Verlet { euler_every: 7 },
+    ] {
+        let c = set(&[want.set().as_str()]).unwrap();
+        assert_eq!(c.time.integrator, want, "{}", want.set());
+    }
+}

@@ -92,7 +92,8 @@ pub fn main(a: Args) -> Result<bool> {
         (None, false) => read_study_case(cases_dir.as_deref(), 0)?.0.fluid.dx,
     };
     // the integrator first, so that the user's own --set of it wins
-    let sets: Vec<String> = std::iter::once(a.integrator.set())
+    let integrator = a.integrator.integrator();
+    let sets: Vec<String> = std::iter::once(integrator.set())
         .chain(a.sets.iter().cloned())
         .collect();
     let cases: Vec<usize> = if a.cases.is_empty() {
@@ -147,7 +148,7 @@ pub fn main(a: Args) -> Result<bool> {
     };
     eprintln!(
         "boom study: {n_runs} runs at dx = {dx} m ({}), {} at once, into {}",
-        a.integrator.name(),
+        integrator.name(),
         opts.jobs,
         out.display()
     );
@@ -190,8 +191,10 @@ mod tests {
                 sph_case::Integrator::PredictorCorrector,
             ),
         ] {
-            let c = sph_case::apply_overrides(&case, &[i.set()]).expect("a valid --set");
-            assert_eq!(c.time.integrator, want, "{}", i.set());
+            let set = i.integrator().set();
+            let c = sph_case::apply_overrides(&case, std::slice::from_ref(&set))
+                .expect("a valid --set");
+            assert_eq!(c.time.integrator, want, "{set}");
         }
     }
 }
