@@ -86,9 +86,9 @@ pub struct CellList {
     cell_start: Vec<u32>,
     /// Sorted position k holds the particle that was at index `order[k]` before the sort.
     order: Vec<u32>,
-    keys: Vec<u32>,
     pos_of_id: Vec<u32>,
-    /// Cell of each particle in sorted order.
+    /// Cell of each particle in sorted order (during the sort: of each particle in the order
+    /// before it, the sort's keys).
     sorted_cell: Vec<u32>,
     /// Cells searched on each side: 1 (cells of the radius) or 2 (cells of half the radius).
     reach: usize,
@@ -113,7 +113,6 @@ impl CellList {
             nz,
             cell_start: vec![0; nx * nz + 1],
             order: Vec::new(),
-            keys: Vec::new(),
             pos_of_id: Vec::new(),
             sorted_cell: Vec::new(),
             reach: 1,
@@ -137,7 +136,8 @@ impl CellList {
     }
 
     /// Re-targets the grid at new bounds (same cell size), keeping the buffers: the solver
-    /// calls this before every sort, so sorting allocates nothing in steady state.
+    /// calls this before every sort, so sorting allocates nothing in steady state. The cell
+    /// starts are given back where the grid shrinks to less than half of them.
     pub fn set_bounds(&mut self, bounds: Bounds) {
         let nx = (((bounds.xmax - bounds.xmin) * self.inv_cell).floor() as usize + 1).max(1);
         let nz = (((bounds.zmax - bounds.zmin) * self.inv_cell).floor() as usize + 1).max(1);
@@ -145,13 +145,17 @@ impl CellList {
         self.zmin = bounds.zmin;
         self.nx = nx;
         self.nz = nz;
+        // A grid less than half as large as the buffer was made for (the first grid may be
+        // the whole domain a run may reach) gives the excess back.
+        if self.cell_start.capacity() > 2 * (nx * nz + 1) {
+            self.cell_start = vec![0; nx * nz + 1];
+        }
     }
 
     /// Heap bytes held (cell starts and the sort's buffers).
     pub fn heap_bytes(&self) -> usize {
         4 * (self.cell_start.capacity()
             + self.order.capacity()
-            + self.keys.capacity()
             + self.pos_of_id.capacity()
             + self.sorted_cell.capacity())
     }
@@ -190,9 +194,9 @@ impl CellList {
         assert_eq!(z.len(), n);
         assert_eq!(id.len(), n);
         let nx = self.nx;
-        self.keys.resize(n, 0);
+        self.sorted_cell.resize(n, 0);
         {
-            let mut keys = std::mem::take(&mut self.keys);
+            let mut keys = std::mem::take(&mut self.sorted_cell);
             let this = &*self;
             keys.par_iter_mut()
                 .zip(x.par_iter().zip(z.par_iter()))
@@ -201,7 +205,7 @@ impl CellList {
                     let (cx, cz) = this.cell_coords(xi, zi);
                     *k = (cz * nx + cx) as u32;
                 });
-            self.keys = keys;
+            self.sorted_cell = keys;
         }
         // position of each id, u32::MAX for the ids of particles no longer there
         let ids = id.iter().max().map_or(0, |&m| m as usize + 1);
@@ -213,7 +217,7 @@ impl CellList {
         let ncell = self.nx * self.nz;
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
-        for &k in &self.keys {
+        for &k in &self.sorted_cell {
             self.cell_start[k as usize + 1] += 1;
         }
         for c in 0..ncell {
@@ -223,21 +227,32 @@ impl CellList {
         // cell_start[c] serves as cell c's write position: it ends as the start of cell c + 1,
         // and one shift puts every start back (no per-cell buffer beside it)
         for &k in self.pos_of_id.iter().filter(|&&k| k != u32::MAX) {
-            let c = self.keys[k as usize] as usize;
+            let c = self.sorted_cell[k as usize] as usize;
             self.order[self.cell_start[c] as usize] = k;
             self.cell_start[c] += 1;
         }
         self.cell_start.copy_within(0..ncell, 1);
         self.cell_start[0] = 0;
-        // the cell of each sorted particle, in parallel over particles (not a pass over every
-        // cell: the grid may have several cells per particle)
-        self.sorted_cell.resize(n, 0);
-        let (keys, order) = (&self.keys, &self.order);
+        // the cell of each sorted particle, into the keys' buffer (no longer needed), in
+        // parallel over chunks of sorted positions: each finds its first cell by bisection
+        // and walks the cell starts from there (not a pass over every cell: the grid may
+        // have several cells per particle)
+        const CHUNK: usize = 4096;
+        let starts = &self.cell_start[..ncell];
         self.sorted_cell
-            .par_iter_mut()
-            .zip(order.par_iter())
-            .with_min_len(4096)
-            .for_each(|(c, &k)| *c = keys[k as usize]);
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(b, out)| {
+                let first = b * CHUNK;
+                // the last cell starting at or before `first` holds it
+                let mut c = starts.partition_point(|&s| s as usize <= first) - 1;
+                for (k, o) in (first..).zip(out.iter_mut()) {
+                    while starts.get(c + 1).is_some_and(|&s| s as usize <= k) {
+                        c += 1;
+                    }
+                    *o = c as u32;
+                }
+            });
         &self.order
     }
 

@@ -357,7 +357,9 @@ fn pairs_straddling_cell_borders_on_a_large_grid() {
 fn sort_is_by_cell_then_id() {
     let mut rng = Lcg(3);
     for (b, cell) in configurations() {
-        let (x, z) = cloud(&mut rng, b, cell, 1000);
+        // More than two of the sort's chunks of 4 096 (where `cell_of` is found by
+        // bisection), with empty cells among them.
+        let (x, z) = cloud(&mut rng, b, cell, 9000);
         let n = x.len();
         // Ids are a random permutation of 0..n, not the array positions, with gaps: every
         // seventh id is missing (particles taken out of a run keep their ids).
@@ -393,6 +395,9 @@ fn sort_is_by_cell_then_id() {
             }
         }
         assert_eq!(next, n);
+        for k in 0..n {
+            assert_eq!(s.cells.cell_of(k), key(k).0, "cell_of({k})");
+        }
 
         // Re-sorting sorted arrays is the identity.
         let mut again = CellList::new(b, cell);
