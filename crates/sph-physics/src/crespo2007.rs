@@ -45,7 +45,7 @@ impl PairTerm for DynamicWalls {
     }
 }
 
-/// The rates [0, 0, dρ/dt, max visc speed] of boundary particle `me` from its neighbour rows
+/// The rates [0, 0, dρ/dt, max signal speed] of boundary particle `me` from its neighbour rows
 /// (continuity (5') only; `r2max` the squared support, `h`, `eta2` = η²).
 #[inline(always)]
 pub(crate) fn boundary_continuity<K: Kernel>(

@@ -34,6 +34,7 @@ use crate::terms::{Bracket, Home, Pair, PairTerm, PostTerm, Sums};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::{CellList, Rows};
+use std::ops::Range;
 
 /// Time derivatives of one evaluation, indexed like the particles.
 #[derive(Clone, Debug)]
@@ -44,8 +45,10 @@ pub struct Rates {
     pub az: Vec<f64>,
     /// dρ/dt (kg/m³/s).
     pub drho: Vec<f64>,
-    /// Per particle: max_j |h u_ij·r_ij/(r_ij² + η²)| (m/s), for the CFL condition.
-    pub visc_speed: Vec<f64>,
+    /// The CFL condition's time scale: the smallest over particles i of h/(c0 + v_i), c0 of
+    /// i's phase and v_i = max_j |h u_ij·r_ij/(r_ij² + η²)| (s; a min, so the same for any
+    /// order of the particles and any thread count).
+    pub dt_signal: f64,
     /// The smallest Δt limit of the scheme's terms (s; infinite if none).
     pub dt_limit: f64,
 }
@@ -56,7 +59,7 @@ impl Default for Rates {
             ax: Vec::new(),
             az: Vec::new(),
             drho: Vec::new(),
-            visc_speed: Vec::new(),
+            dt_signal: f64::INFINITY,
             dt_limit: f64::INFINITY,
         }
     }
@@ -66,7 +69,8 @@ impl Default for Rates {
 /// neighbour records and the post terms' buffers.
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
-    /// What the loop reads of each neighbour, packed (see [`Nb`]).
+    /// What the loop reads of each neighbour, packed (see [`Nb`]), for one block of the
+    /// loop at a time ([`pair_loop`]).
     nb: Vec<Nb>,
     /// Surface-tension sweeps (normals, curvature, a_s), when σ is set.
     pub csf: Csf,
@@ -81,7 +85,7 @@ impl Workspace {
 }
 
 /// What the pair loop reads of a neighbour j, packed into one record per particle, built once
-/// per evaluation: one base pointer in the loop instead of a dozen (no register spills), and
+/// per evaluation for each block of the loop (the block's particles and their neighbours): one base pointer in the loop instead of a dozen (no register spills), and
 /// 1/ρ, V = m/ρ and P V precomputed so the loop multiplies instead of dividing.
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C)]
@@ -117,17 +121,13 @@ pub struct Nb {
 impl Rates {
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        8 * (self.ax.capacity()
-            + self.az.capacity()
-            + self.drho.capacity()
-            + self.visc_speed.capacity())
+        8 * (self.ax.capacity() + self.az.capacity() + self.drho.capacity())
     }
 
     fn resize(&mut self, n: usize) {
         self.ax.resize(n, 0.0);
         self.az.resize(n, 0.0);
         self.drho.resize(n, 0.0);
-        self.visc_speed.resize(n, 0.0);
     }
 }
 
@@ -190,40 +190,96 @@ impl<K: Kernel> SchemeUser for Evaluate<'_, K> {
     }
 }
 
-/// Packs what the loop reads of each particle into `nb`.
-fn pack(ps: &Particles, nb: &mut Vec<Nb>) {
-    nb.resize(ps.len(), Nb::default());
+impl Nb {
+    /// The record of particle `i` of `ps` (the one function every packing goes through, so
+    /// that a record built on its own is the same to the bit as a packed one).
+    #[inline(always)]
+    pub fn of(ps: &Particles, i: usize) -> Nb {
+        let inv_rho = 1.0 / ps.rho[i];
+        let vol = ps.mass[i] * inv_rho;
+        Nb {
+            x: ps.x[i],
+            z: ps.z[i],
+            vx: ps.vx[i],
+            vz: ps.vz[i],
+            rho: ps.rho[i],
+            inv_rho,
+            vol,
+            pvol: ps.p[i] * vol,
+            mass: ps.mass[i],
+            wall: ps.kind[i] == Kind::Boundary,
+            phase: ps.phase[i],
+            flags: ps.flags[i],
+            body: ps.body[i],
+        }
+    }
+}
+
+/// Packs the records of the particles `span` into `nb` (`nb[k]` is particle `span.start + k`).
+fn pack(ps: &Particles, span: Range<usize>, nb: &mut Vec<Nb>) {
+    nb.resize(span.len(), Nb::default());
+    let start = span.start;
     nb.par_iter_mut()
         .enumerate()
         .with_min_len(4096)
-        .for_each(|(i, q)| {
-            let inv_rho = 1.0 / ps.rho[i];
-            let vol = ps.mass[i] * inv_rho;
-            *q = Nb {
-                x: ps.x[i],
-                z: ps.z[i],
-                vx: ps.vx[i],
-                vz: ps.vz[i],
-                rho: ps.rho[i],
-                inv_rho,
-                vol,
-                pvol: ps.p[i] * vol,
-                mass: ps.mass[i],
-                wall: ps.kind[i] == Kind::Boundary,
-                phase: ps.phase[i],
-                flags: ps.flags[i],
-                body: ps.body[i],
-            };
-        });
+        .for_each(|(k, q)| *q = Nb::of(ps, start + k));
+}
+
+/// Particles per block of the pair loop ([`pair_loop`]): at least [`MIN_BLOCK`], and four
+/// cell rows' worth of particles (`n / nz` a row on average), so that the records packed
+/// for a block's neighbours above and below it add at most about half the block again.
+fn block_len(n: usize, cells: &CellList) -> usize {
+    let rows = cells.dims().1.max(1);
+    (4 * n / rows).max(MIN_BLOCK).div_ceil(CHUNK) * CHUNK
+}
+
+/// The smallest block of the pair loop (particles).
+const MIN_BLOCK: usize = 4096;
+
+/// Fixed chunks of consecutive particles, the pair loop's unit of parallel work; particles of
+/// one cell share their rows.
+const CHUNK: usize = 256;
+
+/// The particles the particles `block` (sorted order) can have as neighbours: from the
+/// first of their cells' rows to the last (the cells are sorted, so the span is contiguous).
+fn neighbour_span(cells: &CellList, block: Range<usize>) -> Range<usize> {
+    let (mut lo, mut hi) = (block.start, block.end);
+    let mut last = usize::MAX;
+    for i in block {
+        let cell = cells.cell_of(i);
+        if cell == last {
+            continue;
+        }
+        last = cell;
+        for r in cells.rows_of(cell).iter().filter(|r| !r.is_empty()) {
+            lo = lo.min(r.start);
+            hi = hi.max(r.end);
+        }
+    }
+    lo..hi
+}
+
+/// `rows` as indices into records packed from particle `off` on (empty rows stay empty).
+#[inline]
+fn local_rows(rows: Rows, off: usize) -> Rows {
+    rows.map(|r| {
+        if r.is_empty() {
+            0..0
+        } else {
+            r.start - off..r.end - off
+        }
+    })
 }
 
 /// What one evaluation of the scheme `T` reads besides the neighbour rows.
 struct Loop<'a, K, T> {
     kernel: &'a K,
     terms: &'a T,
+    /// The packed records of particles `off..off + nb.len()`.
     nb: &'a [Nb],
+    off: usize,
     ps: &'a Particles,
-    c0: Vec<f64>,
+    c0: &'a [f64],
     r2max: f64,
     h: f64,
     eta2: f64,
@@ -231,14 +287,25 @@ struct Loop<'a, K, T> {
 }
 
 impl<'a, K: Kernel, T: PairTerm> Loop<'a, K, T> {
-    fn new(kernel: &'a K, params: &Params, ps: &'a Particles, nb: &'a [Nb], terms: &'a T) -> Self {
+    /// The loop over the records `nb` of particles `off..`, with `c0` each phase's sound speed.
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        kernel: &'a K,
+        params: &Params,
+        ps: &'a Particles,
+        c0: &'a [f64],
+        nb: &'a [Nb],
+        off: usize,
+        terms: &'a T,
+    ) -> Self {
         let support = kernel.support_radius();
         Loop {
             kernel,
             terms,
             nb,
+            off,
             ps,
-            c0: params.phases.iter().map(|p| p.eos.c0).collect(),
+            c0,
             r2max: support * support,
             h: params.h,
             eta2: params.eta2(),
@@ -246,10 +313,11 @@ impl<'a, K: Kernel, T: PairTerm> Loop<'a, K, T> {
         }
     }
 
-    /// One particle's (a_x, a_z, dρ/dt, max visc speed), from its cell's neighbour rows.
+    /// One particle's (a_x, a_z, dρ/dt, max signal speed), from its cell's neighbour rows
+    /// (as indices into the packed records, [`local_rows`]).
     #[inline(always)]
     fn particle(&self, i: usize, ranges: &Rows) -> [f64; 4] {
-        let me = &self.nb[i];
+        let me = &self.nb[i - self.off];
         if me.wall {
             if !self.terms.wall_continuity() {
                 return [0.0; 4];
@@ -277,7 +345,7 @@ impl<'a, K: Kernel, T: PairTerm> Loop<'a, K, T> {
         let mut s = Sums::default();
         // The particle itself is visited: r = 0 gives no contribution to any sum.
         for r in ranges.iter().cloned() {
-            let start = r.start;
+            let start = self.off + r.start;
             for (k, q) in self.nb[r].iter().enumerate() {
                 self.pair(&home, &own, start + k, q, &mut s);
             }
@@ -344,16 +412,17 @@ impl<K: Kernel, T: PairTerm> Loop<'_, K, T> {
     /// The force (N/m) boundary particle `k` receives from its fluid neighbours: minus the
     /// sum over fluid i of m_i times what the pair (i, k) adds to i's acceleration in
     /// [`Loop::pair`], with gauge pressures (P − P_b of each phase, `pb`) on both sides.
+    /// The records are built one by one ([`Nb::of`]): the loop needs no packed ones.
     fn reaction(&self, k: usize, ranges: &Rows, pb: &[f64]) -> [f64; 2] {
-        let mut qk = self.nb[k];
+        let mut qk = Nb::of(self.ps, k);
         qk.pvol = (self.ps.p[k] - pb[qk.phase as usize]) * qk.vol;
         let (mut fx, mut fz) = (0.0, 0.0);
         for r in ranges.iter().cloned() {
             for i in r {
-                let me = &self.nb[i];
-                if me.wall {
+                if self.ps.kind[i] == Kind::Boundary {
                     continue;
                 }
+                let me = &Nb::of(self.ps, i);
                 let (dx, dz) = (me.x - qk.x, me.z - qk.z);
                 if dx * dx + dz * dz >= self.r2max {
                     continue;
@@ -386,7 +455,6 @@ pub fn wall_reactions<K: Kernel>(
     params: &Params,
     ps: &Particles,
     cells: &CellList,
-    work: &mut Workspace,
     selected: &(dyn Fn(u16) -> bool + Sync),
 ) -> Vec<(usize, [f64; 2])> {
     with_scheme(
@@ -396,7 +464,6 @@ pub fn wall_reactions<K: Kernel>(
             params,
             ps,
             cells,
-            work,
             selected,
         },
     )
@@ -408,7 +475,6 @@ struct Reactions<'a, K> {
     params: &'a Params,
     ps: &'a Particles,
     cells: &'a CellList,
-    work: &'a mut Workspace,
     selected: &'a (dyn Fn(u16) -> bool + Sync),
 }
 
@@ -421,11 +487,10 @@ impl<K: Kernel> SchemeUser for Reactions<'_, K> {
             params,
             ps,
             cells,
-            work,
             selected,
         } = self;
-        pack(ps, &mut work.nb);
-        let lp = Loop::new(kernel, params, ps, &work.nb, &terms);
+        let c0: Vec<f64> = params.phases.iter().map(|p| p.eos.c0).collect();
+        let lp = Loop::new(kernel, params, ps, &c0, &[], 0, &terms);
         let pb: Vec<f64> = params.phases.iter().map(|p| p.eos.pb).collect();
         let chosen: Vec<usize> = (0..ps.len())
             .filter(|&k| ps.kind[k] == Kind::Boundary && selected(ps.body[k]))
@@ -449,39 +514,183 @@ pub fn pair_loop<K: Kernel, T: PairTerm>(
     nb: &mut Vec<Nb>,
     terms: &T,
 ) {
-    rates.resize(ps.len());
-    pack(ps, nb);
-    let lp = Loop::new(kernel, params, ps, nb, terms);
-    // Fixed chunks of consecutive particles; particles of one cell share their rows.
-    const CHUNK: usize = 256;
+    blocked_pair_loop(
+        kernel,
+        params,
+        ps,
+        cells,
+        rates,
+        nb,
+        terms,
+        block_len(ps.len(), cells),
+    );
+}
+
+/// [`pair_loop`] in blocks of `block` particles (a multiple of [`CHUNK`]).
+#[allow(clippy::too_many_arguments)]
+fn blocked_pair_loop<K: Kernel, T: PairTerm>(
+    kernel: &K,
+    params: &Params,
+    ps: &Particles,
+    cells: &CellList,
+    rates: &mut Rates,
+    nb: &mut Vec<Nb>,
+    terms: &T,
+    block: usize,
+) {
+    let n = ps.len();
+    rates.resize(n);
+    let c0: Vec<f64> = params.phases.iter().map(|p| p.eos.c0).collect();
     let Rates {
         ax,
         az,
         drho,
-        visc_speed,
+        dt_signal,
         ..
     } = rates;
-    ax.par_chunks_mut(CHUNK)
-        .zip(az.par_chunks_mut(CHUNK))
-        .zip(drho.par_chunks_mut(CHUNK))
-        .zip(visc_speed.par_chunks_mut(CHUNK))
-        .enumerate()
-        .for_each(|(c, (((oax, oaz), odr), ovs))| {
-            let base = c * CHUNK;
-            let mut last = usize::MAX;
-            let mut ranges: Rows = Default::default();
-            for k in 0..oax.len() {
-                let i = base + k;
-                let cell = cells.cell_of(i);
-                if cell != last {
-                    ranges = cells.rows_of(cell);
-                    last = cell;
+    *dt_signal = f64::INFINITY;
+    let h = params.h;
+    // Block after block, the records of the block's possible neighbours are packed and the
+    // block's particles evaluated in parallel: the records take a block's memory, not the
+    // whole set's, and each particle's sums are the same whatever the blocks.
+    let mut lo = 0;
+    while lo < n {
+        let hi = (lo + block).min(n);
+        let span = neighbour_span(cells, lo..hi);
+        pack(ps, span.clone(), nb);
+        let off = span.start;
+        let lp = Loop::new(kernel, params, ps, &c0, nb, off, terms);
+        let dt = ax[lo..hi]
+            .par_chunks_mut(CHUNK)
+            .zip(az[lo..hi].par_chunks_mut(CHUNK))
+            .zip(drho[lo..hi].par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(c, ((oax, oaz), odr))| {
+                let base = lo + c * CHUNK;
+                let mut last = usize::MAX;
+                let mut ranges: Rows = Default::default();
+                let mut dt = f64::INFINITY;
+                for k in 0..oax.len() {
+                    let i = base + k;
+                    let cell = cells.cell_of(i);
+                    if cell != last {
+                        ranges = local_rows(cells.rows_of(cell), off);
+                        last = cell;
+                    }
+                    let [a, b, d, v] = lp.particle(i, &ranges);
+                    oax[k] = a;
+                    oaz[k] = b;
+                    odr[k] = d;
+                    dt = dt.min(h / (c0[ps.phase[i] as usize] + v));
                 }
-                let [a, b, d, v] = lp.particle(i, &ranges);
-                oax[k] = a;
-                oaz[k] = b;
-                odr[k] = d;
-                ovs[k] = v;
+                dt
+            })
+            .reduce(|| f64::INFINITY, f64::min);
+        *dt_signal = dt_signal.min(dt);
+        lo = hi;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tests::{fluid, noise, params, phase, wall, DX};
+    use crate::{DensityDiffusion, ViscosityKind};
+    use sph_kernels::WendlandC2;
+
+    /// The scheme's loop in blocks of `block` particles.
+    struct InBlocks<'a> {
+        kernel: &'a WendlandC2,
+        params: &'a Params,
+        ps: &'a Particles,
+        cells: &'a CellList,
+        block: usize,
+    }
+
+    impl SchemeUser for InBlocks<'_> {
+        type Output = Rates;
+
+        fn run<T: PairTerm, P: PostTerm>(self, terms: T, _post: P) -> Rates {
+            let (mut rates, mut nb) = (Rates::default(), Vec::new());
+            let InBlocks {
+                kernel,
+                params,
+                ps,
+                cells,
+                block,
+            } = self;
+            blocked_pair_loop(
+                kernel, params, ps, cells, &mut rates, &mut nb, &terms, block,
+            );
+            assert!(
+                nb.len() < ps.len() || block >= ps.len(),
+                "a block packs less than all"
+            );
+            rates
+        }
+    }
+
+    #[test]
+    fn the_blocks_do_not_change_the_rates() {
+        // Two phases over a wall, jittered, moving: 1 800 fluid and 195 boundary particles.
+        let mut seed = 11u64;
+        let mut ps = Particles::default();
+        for i in 0..60 {
+            for k in 0..30 {
+                let x = (i as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
+                let z = (k as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
+                let v = (0.1 * noise(&mut seed), 0.1 * noise(&mut seed));
+                let ph = u8::from(z > 0.2);
+                let rho = [1000.0, 800.0][ph as usize] * (1.0 + 0.002 * noise(&mut seed));
+                ps.push(fluid(x, z, v, rho, ph));
             }
-        });
+        }
+        for i in -3..62 {
+            for k in -3..0 {
+                ps.push(wall((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX, 1000.0));
+            }
+        }
+        let mut p = params(
+            vec![
+                phase(1000.0, 20.0, 1e-2, 50.0),
+                phase(800.0, 20.0, 5e-2, 50.0),
+            ],
+            ViscosityKind::Laminar,
+        );
+        p.gravity = (0.0, -9.81);
+        p.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
+        for q in 0..ps.len() {
+            ps.p[q] = p.phases[ps.phase[q] as usize].eos.pressure(ps.rho[q]);
+        }
+        let kernel = WendlandC2::new(p.h);
+        let b = sph_neighbours::Bounds::of_points(&ps.x, &ps.z, 0.0);
+        let mut cells = CellList::with_reach(b, kernel.support_radius(), 2);
+        let order = cells.sort(&ps.x, &ps.z, &ps.id).to_vec();
+        ps.permute(&order, false);
+        let rates = |block| {
+            with_scheme(
+                &p,
+                InBlocks {
+                    kernel: &kernel,
+                    params: &p,
+                    ps: &ps,
+                    cells: &cells,
+                    block,
+                },
+            )
+        };
+        let whole = rates(ps.len().div_ceil(CHUNK) * CHUNK);
+        assert!(whole.ax.iter().any(|&a| a != 0.0));
+        assert!(
+            whole.dt_signal < p.h / 20.0,
+            "some pair adds to the signal speed"
+        );
+        for block in [CHUNK, 3 * CHUNK] {
+            let r = rates(block);
+            assert_eq!(r.ax, whole.ax, "block {block}");
+            assert_eq!(r.az, whole.az, "block {block}");
+            assert_eq!(r.drho, whole.drho, "block {block}");
+            assert_eq!(r.dt_signal, whole.dt_signal, "block {block}");
+        }
+    }
 }

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 /// The signal speed of Δt_cv as a term of every scheme: max_j |h u_ij·r_ij/(r_ij² + η²)|
 /// over all pairs within the support, walls included (into [`Sums::signal`], then
-/// `Rates::visc_speed`). Boundary particles take theirs in [`crate::crespo2007`].
+/// `Rates::dt_signal`). Boundary particles take theirs in [`crate::crespo2007`].
 #[derive(Clone, Copy, Debug)]
 pub struct SignalSpeed {
     h: f64,
@@ -64,15 +64,13 @@ impl PairTerm for SignalSpeed {
 /// The stable time step for the rates of the current state (s).
 pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::Rates) -> f64 {
     let h = params.h;
-    let c: Vec<f64> = params.phases.iter().map(|p| p.eos.c0).collect();
     // min over particles; min is exact and order-independent, so this is deterministic.
-    let (dt_f, dt_cv) = (0..particles.len())
+    // The signal-speed condition comes with the rates (`Rates::dt_signal`).
+    let dt_f = (0..particles.len())
         .into_par_iter()
         .with_min_len(1024)
         .map(|i| {
-            let ci = c[particles.phase[i] as usize];
-            let dcv = h / (ci + rates.visc_speed[i]);
-            let df = if particles.kind[i] == Kind::Fluid {
+            if particles.kind[i] == Kind::Fluid {
                 let f = (rates.ax[i] * rates.ax[i] + rates.az[i] * rates.az[i]).sqrt();
                 if f > 0.0 {
                     (h / f).sqrt()
@@ -81,15 +79,11 @@ pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::
                 }
             } else {
                 f64::INFINITY
-            };
-            (df, dcv)
+            }
         })
-        .reduce(
-            || (f64::INFINITY, f64::INFINITY),
-            |a, b| (a.0.min(b.0), a.1.min(b.1)),
-        );
+        .reduce(|| f64::INFINITY, f64::min);
     // The terms' own limits (laminar viscosity, surface tension), from the evaluation.
-    let dt = (params.cfl * dt_f.min(dt_cv)).min(rates.dt_limit);
+    let dt = (params.cfl * dt_f.min(rates.dt_signal)).min(rates.dt_limit);
     dt.min(params.dt_max)
 }
 
@@ -124,6 +118,7 @@ pub(crate) fn advance(
     bodies: &Poses,
 ) {
     let half = 0.5 * dt;
+    let base = ps.id_base();
     let Particles {
         x,
         z,
@@ -169,7 +164,7 @@ pub(crate) fn advance(
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
-                    let k = id[i] as usize;
+                    let k = (id[i] - base) as usize;
                     let state = [xi, zi, vxi, vzi];
                     (*rhoi, *pi) =
                         boundary_particle(new_rho, body[i], (x0[k], z0[k]), bodies, &eos[0], state);

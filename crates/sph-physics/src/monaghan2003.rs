@@ -26,7 +26,6 @@
 
 use crate::body_motion::BodyMotion;
 use crate::forces::wall_reactions;
-use crate::forces::Workspace;
 use crate::monaghan1989::Stage;
 use crate::params::Params;
 use crate::particles::Particles;
@@ -209,7 +208,6 @@ pub fn fluid_loads<K: Kernel>(
     params: &Params,
     ps: &Particles,
     cells: &CellList,
-    work: &mut Workspace,
     states: &[RigidState],
 ) -> Vec<[f64; 3]> {
     let bodies = &params.floating;
@@ -219,7 +217,7 @@ pub fn fluid_loads<K: Kernel>(
     }
     let slot = slots(bodies);
     let of = |body: u16| slot.get(body as usize).copied().flatten();
-    let reactions = wall_reactions(kernel, params, ps, cells, work, &|body| of(body).is_some());
+    let reactions = wall_reactions(kernel, params, ps, cells, &|body| of(body).is_some());
     // summed in particle order: deterministic for any thread count
     for (k, [fx, fz]) in reactions {
         let Some(b) = of(ps.body[k]) else { continue };

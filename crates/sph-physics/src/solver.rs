@@ -375,7 +375,6 @@ impl<K: Kernel> Solver<K> {
             &self.params,
             &self.particles,
             &self.cells,
-            &mut self.work,
             &self.rigid,
         );
         let bodies = &self.params.floating;

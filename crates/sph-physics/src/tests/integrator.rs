@@ -16,7 +16,6 @@ fn rates_of(ps: &Particles, rates: &mut Rates) {
     rates.ax = vec![-OMEGA * OMEGA * ps.x[0]];
     rates.az = vec![-OMEGA * OMEGA * ps.z[0]];
     rates.drho = vec![-LAMBDA * (ps.rho[0] - 1000.0)];
-    rates.visc_speed = vec![0.0];
 }
 
 /// The particle at t = 0 and the parameters (no viscosity).
