@@ -166,7 +166,7 @@ pub(crate) fn extrapolate_walls<K: Kernel>(
                 if ps.kind[i] != Kind::Boundary {
                     return;
                 }
-                let k = ps.id[i] as usize;
+                let k = ps.by_id(ps.id[i]);
                 let (rx, rz) = (ps.x0[k] + ps.gx[k], ps.z0[k] + ps.gz[k]);
                 let (xg, zg) = if ps.body[i] == FIXED_BODY {
                     (rx, rz)

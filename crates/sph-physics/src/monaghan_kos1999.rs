@@ -112,7 +112,7 @@ impl PairTerm for RepulsiveWalls {
     #[inline(always)]
     fn taken_wall_pair(&self, _: &(), h: &Home, p: &Pair, s: &mut Sums) {
         let ps = h.particles;
-        let id = ps.id[p.j] as usize;
+        let id = ps.by_id(ps.id[p.j]);
         let (fx, fz) = repulsive_force(
             p.dx,
             p.dz,

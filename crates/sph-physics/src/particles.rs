@@ -40,6 +40,9 @@ macro_rules! particle_arrays {
         pub struct Particles {
             $( $(#[doc = $pdoc])* pub $p: Vec<$pt>, )*
             $( $(#[doc = $ddoc])* pub $d: Vec<$dt>, )*
+            /// The first id the per-id arrays hold ([`Particles::by_id`]): the fluid particles
+            /// built before the first boundary particle have no entries there.
+            id_base: u32,
             /// Integrator state at the start of the step (x, z, vx, vz, rho).
             pub(crate) saved: [Vec<f64>; 5],
             /// Reused buffers of [`Particles::permute`] (no allocation, no page faults per
@@ -55,11 +58,16 @@ macro_rules! particle_arrays {
             ];
 
             /// Appends a particle; its id is its index at insertion; pressure is set later by
-            /// the EOS.
+            /// the EOS. The per-id arrays take an entry from the first boundary particle on
+            /// (those before it are fluid, which reads none).
             pub fn push(&mut self, q: NewParticle) {
                 let id = self.x.len() as u32;
                 $( { let $pq = &q; let $pid = id; self.$p.push($pinit); } )*
-                $( { let $dq = &q; self.$d.push($dinit); } )*
+                if self.id_count() == self.id_base as usize && q.kind == Kind::Fluid {
+                    self.id_base = id + 1;
+                } else {
+                    $( { let $dq = &q; self.$d.push($dinit); } )*
+                }
             }
 
             /// Rearranges every per-position array by `order` (`new[k] = old[order[k]]`), one
@@ -367,10 +375,29 @@ impl Particles {
     }
 
     /// The number of particle ids (the particles the set was built with, those taken out by
-    /// [`Particles::retain`] included): every `id` is below it, and the per-id arrays have
-    /// this length.
+    /// [`Particles::retain`] included): every `id` is below it. The per-id arrays hold the
+    /// ids from [`Particles::id_base`] to it.
     pub fn id_count(&self) -> usize {
-        self.x0.len()
+        self.id_base as usize + self.x0.len()
+    }
+
+    /// The first id the per-id arrays hold (the fluid particles built before the first
+    /// boundary particle have no entries: only boundary particles read them).
+    pub fn id_base(&self) -> u32 {
+        self.id_base
+    }
+
+    /// Sets [`Particles::id_base`], for a reader that fills the per-id arrays itself
+    /// ([`Particles::for_each_array_mut`]).
+    pub fn set_id_base(&mut self, base: u32) {
+        self.id_base = base;
+    }
+
+    /// The index into the per-id arrays (`x0`, `z0`, `nx`, `nz`, `gx`, `gz`) of the particle
+    /// of id `id`, which must be at least [`Particles::id_base`] (a boundary particle's is).
+    #[inline(always)]
+    pub fn by_id(&self, id: u32) -> usize {
+        (id - self.id_base) as usize
     }
 
     /// Number of fluid particles.
@@ -412,6 +439,27 @@ mod tests {
         assert_eq!(ps.id, [2, 0, 3, 1]);
         assert_eq!(ps.x0, [0.0, 1.0, 2.0, 3.0]);
         assert!(ps.heap_bytes() >= 4 * (12 * 8 + 2 + 1 + 2 + 4));
+    }
+
+    #[test]
+    fn the_per_id_arrays_start_at_the_first_boundary_particle() {
+        let mut ps = Particles::default();
+        let fluid = |x| NewParticle {
+            kind: Kind::Fluid,
+            ..particle(x)
+        };
+        for k in 0..3 {
+            ps.push(fluid(k as f64));
+        }
+        assert_eq!((ps.id_base(), ps.id_count()), (3, 3));
+        assert!(ps.x0.is_empty());
+        ps.push(particle(3.0));
+        ps.push(fluid(4.0));
+        ps.push(particle(5.0));
+        assert_eq!((ps.id_base(), ps.id_count(), ps.len()), (3, 6, 6));
+        assert_eq!(ps.x0, [3.0, 4.0, 5.0]);
+        assert_eq!(ps.z0[ps.by_id(5)], -5.0);
+        assert_eq!(ps.nz[ps.by_id(3)], 1.0);
     }
 
     #[test]

@@ -98,6 +98,7 @@ pub(crate) fn advance(
     bodies: &Poses,
 ) {
     let n = ps.len();
+    let base = ps.id_base();
     let Particles {
         x,
         z,
@@ -114,10 +115,11 @@ pub(crate) fn advance(
         saved,
         ..
     } = ps;
-    for s in saved.iter_mut() {
+    // the saved arrays 2, 3, 4 hold uⁿ⁻¹ (x, z) and ρⁿ⁻¹; 0 and 1 are unused (and not
+    // allocated)
+    for s in &mut saved[2..] {
         s.resize(n, 0.0);
     }
-    // the saved arrays 2, 3, 4 hold uⁿ⁻¹ (x, z) and ρⁿ⁻¹; 0 and 1 are unused
     let [_, _, svx, svz, srho] = saved;
     let eos: Vec<_> = params.phases.iter().map(|ph| ph.eos).collect();
     let span = step.span(dt);
@@ -159,7 +161,7 @@ pub(crate) fn advance(
                     *pi = eos[phase[i] as usize].pressure(new_rho);
                 }
                 Kind::Boundary => {
-                    let k = id[i] as usize;
+                    let k = (id[i] - base) as usize;
                     let state = [xi, zi, vxi, vzi];
                     (*rhoi, *pi) =
                         boundary_particle(new_rho, body[i], (x0[k], z0[k]), bodies, &eos[0], state);

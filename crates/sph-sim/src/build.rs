@@ -578,7 +578,7 @@ mod tests {
                 continue;
             }
             walls += 1;
-            let k = ps.id[i] as usize;
+            let k = ps.by_id(ps.id[i]);
             let g = nalgebra::Point2::new(ps.x[i] + ps.gx[k], ps.z[i] + ps.gz[k]);
             let q = b.walls.query(g).unwrap();
             assert!(q.fluid_side && q.distance > 0.0, "particle {i} ghost {g:?}");

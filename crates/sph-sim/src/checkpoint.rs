@@ -38,10 +38,10 @@ use std::path::Path;
 use xxhash_rust::xxh64::xxh64;
 
 /// The checkpoint format version this build writes and reads.
-pub const FORMAT: u32 = 5;
+pub const FORMAT: u32 = 6;
 /// The magic's part before the version digits.
 const MAGIC_STEM: &[u8] = b"BOOMSPH-CHECKPOINT-";
-const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-5\n";
+const MAGIC: &[u8] = b"BOOMSPH-CHECKPOINT-6\n";
 /// Magic, checksum, header length.
 const PREAMBLE: usize = MAGIC.len() + 8 + 8;
 
@@ -75,9 +75,10 @@ struct Header {
     case: serde_json::Value,
     /// Particles in the run (the per-position arrays' length).
     n: usize,
-    /// Particle ids (the per-id arrays' length): the particles built, `n` plus those
-    /// excluded.
+    /// Particle ids: the particles built, `n` plus those excluded.
     ids: usize,
+    /// The first id of the per-id arrays (their length is `ids − id_base`; format 6 on).
+    id_base: u32,
     time: f64,
     steps: u64,
     force_evaluations: u64,
@@ -135,6 +136,7 @@ pub fn encode(path: &Path, case: &Case, c: &Checkpoint) -> Result<Vec<u8>> {
         case: key,
         n: ps.len(),
         ids: ps.id_count(),
+        id_base: ps.id_base(),
         time: st.time,
         steps: st.steps,
         force_evaluations: st.force_evaluations,
@@ -175,7 +177,7 @@ pub fn encode(path: &Path, case: &Case, c: &Checkpoint) -> Result<Vec<u8>> {
     })?;
     let (by_position, by_id) = bytes_per_particle();
     let mut out =
-        Vec::with_capacity(PREAMBLE + hj.len() + ps.len() * by_position + ps.id_count() * by_id);
+        Vec::with_capacity(PREAMBLE + hj.len() + ps.len() * by_position + by_id_len(ps) * by_id);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&[0; 8]); // the checksum, filled in below
     out.extend_from_slice(&(hj.len() as u64).to_le_bytes());
@@ -206,6 +208,11 @@ fn seal(bytes: &mut [u8]) {
         let sum = xxh64(&bytes[at + 8..], 0);
         bytes[at..at + 8].copy_from_slice(&sum.to_le_bytes());
     }
+}
+
+/// The length of the per-id arrays of `ps`.
+fn by_id_len(ps: &Particles) -> usize {
+    ps.id_count() - ps.id_base() as usize
 }
 
 /// Bytes per particle of the arrays of `Particles::ARRAYS`: of those indexed by position, and
@@ -329,23 +336,24 @@ pub fn decode(bytes: &[u8], path: &Path, case: &Case, reference: &Particles) -> 
             header.arrays
         )));
     }
-    check_header(&header, case, reference.len()).map_err(fail)?;
+    check_header(&header, case, reference).map_err(fail)?;
     let (by_position, by_id) = bytes_per_particle();
+    let id_entries = header.ids - header.id_base as usize;
     let need = header
         .n
         .checked_mul(by_position)
-        .zip(header.ids.checked_mul(by_id))
+        .zip(id_entries.checked_mul(by_id))
         .and_then(|(a, b)| a.checked_add(b));
     if need != Some(r.remaining()) {
         return Err(fail(format!(
-            "{} bytes of particle data, but {} particles of {} ids take {} bytes",
+            "{} bytes of particle data, but {} particles and {id_entries} per-id entries take {} bytes",
             r.remaining(),
             header.n,
-            header.ids,
             need.map_or_else(|| "more than 2^64".to_string(), |b| b.to_string())
         )));
     }
-    let ps = read_particles(&mut r, header.n, header.ids).map_err(fail)?;
+    let mut ps = read_particles(&mut r, header.n, id_entries).map_err(fail)?;
+    ps.set_id_base(header.id_base);
     let (h, rows) = header.excluded;
     let excluded =
         table_in(&h, rows).map_err(|e| fail(format!("the table of excluded particles: {e}")))?;
@@ -489,7 +497,8 @@ fn clip(v: &serde_json::Value) -> String {
 
 /// The header's times, schedule and counts must be ones a run of `case` of `n` particles
 /// could have written.
-fn check_header(h: &Header, case: &Case, n: usize) -> std::result::Result<(), String> {
+fn check_header(h: &Header, case: &Case, reference: &Particles) -> std::result::Result<(), String> {
+    let n = reference.len();
     if h.rigid.len() != case.floating_count() || h.loads.len() != h.rigid.len() {
         return Err(format!(
             "holds {} floating-body states, the case has {} floating bodies",
@@ -540,6 +549,13 @@ fn check_header(h: &Header, case: &Case, n: usize) -> std::result::Result<(), St
         return Err(format!(
             "holds {} particle ids, this case builds {n}",
             h.ids
+        ));
+    }
+    if h.id_base != reference.id_base() {
+        return Err(format!(
+            "its per-id arrays start at id {}, this case's at {}",
+            h.id_base,
+            reference.id_base()
         ));
     }
     if h.n > h.ids || h.ids - h.n != h.excluded.1.len() {
@@ -946,7 +962,8 @@ mod tests {
     /// The offset in the fixture's bytes of particle `i` of array `name`.
     fn offset_of(name: &str, i: usize) -> usize {
         let b = &fixture().bytes;
-        let ids = fixture().reference.len();
+        let reference = &fixture().reference;
+        let ids = reference.len() - reference.id_base() as usize;
         let run = fixture().checkpoint.stepper.particles.len();
         let hl = u64::from_le_bytes(le8(&b[MAGIC.len() + 8..])) as usize;
         let mut at = PREAMBLE + hl;
@@ -1322,14 +1339,16 @@ mod tests {
         // a case hash that does not match the case (a writer's bug)
         let b = with_header(|h| h["case_hash"] = "0123456789abcdef".into());
         assert_refused(&b, "case hash 0123456789abcdef in the checkpoint");
-        let b = with_header(|h| h["format"] = 6.into());
-        assert_refused(&b, "its header says format 6");
+        let b = with_header(|h| h["format"] = 7.into());
+        assert_refused(&b, "its header says format 7");
+        let b = with_header(|h| h["id_base"] = 0.into());
+        assert_refused(&b, "its per-id arrays start at id 0, this case's at");
         let b = with_header(|h| h["arrays"][0] = "y".into());
         assert_refused(&b, "holds the arrays");
         // the previous format
-        let mut v2 = b"BOOMSPH-CHECKPOINT-4\n".to_vec();
+        let mut v2 = b"BOOMSPH-CHECKPOINT-5\n".to_vec();
         v2.extend_from_slice(&f.bytes[MAGIC.len()..]);
-        assert_refused(&v2, "format version 4; this boomsph reads version 5");
+        assert_refused(&v2, "format version 5; this boomsph reads version 6");
         assert_refused(b"Case(name: \"x\")", "not a boomsph checkpoint");
         assert_refused(&[0xff; 100], "not a boomsph checkpoint");
     }
