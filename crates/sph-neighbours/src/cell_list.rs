@@ -86,9 +86,9 @@ pub struct CellList {
     cell_start: Vec<u32>,
     /// Sorted position k holds the particle that was at index `order[k]` before the sort.
     order: Vec<u32>,
+    keys: Vec<u32>,
     pos_of_id: Vec<u32>,
-    /// Cell of each particle in sorted order (during the sort: of each particle in the order
-    /// before it, the sort's keys).
+    /// Cell of each particle in sorted order.
     sorted_cell: Vec<u32>,
     /// Cells searched on each side: 1 (cells of the radius) or 2 (cells of half the radius).
     reach: usize,
@@ -113,6 +113,7 @@ impl CellList {
             nz,
             cell_start: vec![0; nx * nz + 1],
             order: Vec::new(),
+            keys: Vec::new(),
             pos_of_id: Vec::new(),
             sorted_cell: Vec::new(),
             reach: 1,
@@ -156,6 +157,7 @@ impl CellList {
     pub fn heap_bytes(&self) -> usize {
         4 * (self.cell_start.capacity()
             + self.order.capacity()
+            + self.keys.capacity()
             + self.pos_of_id.capacity()
             + self.sorted_cell.capacity())
     }
@@ -194,9 +196,9 @@ impl CellList {
         assert_eq!(z.len(), n);
         assert_eq!(id.len(), n);
         let nx = self.nx;
-        self.sorted_cell.resize(n, 0);
+        self.keys.resize(n, 0);
         {
-            let mut keys = std::mem::take(&mut self.sorted_cell);
+            let mut keys = std::mem::take(&mut self.keys);
             let this = &*self;
             keys.par_iter_mut()
                 .zip(x.par_iter().zip(z.par_iter()))
@@ -205,7 +207,7 @@ impl CellList {
                     let (cx, cz) = this.cell_coords(xi, zi);
                     *k = (cz * nx + cx) as u32;
                 });
-            self.sorted_cell = keys;
+            self.keys = keys;
         }
         // position of each id, u32::MAX for the ids of particles no longer there
         let ids = id.iter().max().map_or(0, |&m| m as usize + 1);
@@ -217,7 +219,7 @@ impl CellList {
         let ncell = self.nx * self.nz;
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
-        for &k in &self.sorted_cell {
+        for &k in &self.keys {
             self.cell_start[k as usize + 1] += 1;
         }
         for c in 0..ncell {
@@ -227,32 +229,21 @@ impl CellList {
         // cell_start[c] serves as cell c's write position: it ends as the start of cell c + 1,
         // and one shift puts every start back (no per-cell buffer beside it)
         for &k in self.pos_of_id.iter().filter(|&&k| k != u32::MAX) {
-            let c = self.sorted_cell[k as usize] as usize;
+            let c = self.keys[k as usize] as usize;
             self.order[self.cell_start[c] as usize] = k;
             self.cell_start[c] += 1;
         }
         self.cell_start.copy_within(0..ncell, 1);
         self.cell_start[0] = 0;
-        // the cell of each sorted particle, into the keys' buffer (no longer needed), in
-        // parallel over chunks of sorted positions: each finds its first cell by bisection
-        // and walks the cell starts from there (not a pass over every cell: the grid may
-        // have several cells per particle)
-        const CHUNK: usize = 4096;
-        let starts = &self.cell_start[..ncell];
+        // the cell of each sorted particle, in parallel over particles (not a pass over every
+        // cell: the grid may have several cells per particle)
+        self.sorted_cell.resize(n, 0);
+        let (keys, order) = (&self.keys, &self.order);
         self.sorted_cell
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(b, out)| {
-                let first = b * CHUNK;
-                // the last cell starting at or before `first` holds it
-                let mut c = starts.partition_point(|&s| s as usize <= first) - 1;
-                for (k, o) in (first..).zip(out.iter_mut()) {
-                    while starts.get(c + 1).is_some_and(|&s| s as usize <= k) {
-                        c += 1;
-                    }
-                    *o = c as u32;
-                }
-            });
+            .par_iter_mut()
+            .zip(order.par_iter())
+            .with_min_len(4096)
+            .for_each(|(c, &k)| *c = keys[k as usize]);
         &self.order
     }
 
@@ -279,6 +270,16 @@ impl CellList {
     #[inline]
     pub fn cell_of(&self, k: usize) -> usize {
         self.sorted_cell[k] as usize
+    }
+
+    /// The sorted particles that the particles of cells `first..=last` can have as
+    /// neighbours: every particle of the cell rows their neighbour rows reach, as one
+    /// contiguous range (whole rows, so a few cells more than the rows hold at their ends).
+    #[inline]
+    pub fn span_of_cells(&self, first: usize, last: usize) -> Range<usize> {
+        let z0 = (first / self.nx).saturating_sub(self.reach);
+        let z1 = (last / self.nx + self.reach).min(self.nz - 1);
+        self.cell_start[z0 * self.nx] as usize..self.cell_start[(z1 + 1) * self.nx] as usize
     }
 
     /// The neighbour rows of cell `c` (see [`CellList::particle_ranges`]).

@@ -615,6 +615,38 @@ fn cell_list_and_point_index_agree() {
     }
 }
 
+/// `span_of_cells` holds every row of every cell of a block of sorted particles, for blocks
+/// of every size, with reach 1 and 2.
+#[test]
+fn a_block_span_holds_its_cells_rows() {
+    let mut rng = Lcg(0xfeed);
+    for (b, radius) in configurations() {
+        for reach in [1, 2] {
+            let (x, z) = cloud(&mut rng, b, radius, 3000);
+            let n = x.len();
+            let id: Vec<u32> = (0..n as u32).collect();
+            let mut cells = CellList::with_reach(b, radius, reach);
+            cells.sort(&x, &z, &id);
+            for block in [1, 37, 500, n] {
+                for lo in (0..n).step_by(block) {
+                    let hi = (lo + block).min(n);
+                    let span = cells.span_of_cells(cells.cell_of(lo), cells.cell_of(hi - 1));
+                    assert!(span.start <= lo && hi <= span.end);
+                    for i in lo..hi {
+                        for r in cells
+                            .rows_of(cells.cell_of(i))
+                            .iter()
+                            .filter(|r| !r.is_empty())
+                        {
+                            assert!(span.start <= r.start && r.end <= span.end, "{r:?} {span:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The solver's configuration: cells of half the radius, 5×5 block (`with_reach(.., 2)`).
 /// Every particle's rows (`particle_ranges`, and `rows_of(cell_of(k))`) must hold exactly the
 /// brute-force neighbours within the radius, and `for_each_within` must agree.
