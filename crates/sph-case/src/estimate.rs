@@ -11,8 +11,9 @@ use crate::validate::FieldError;
 
 /// Bytes per particle of a run: the particle arrays, the integrator's saved state, the rates,
 /// the packed neighbour records and the cell list's per-particle buffers (`sph check` of the
-/// shipped cases measures 300 to 420 bytes a particle after one evaluation).
-pub const BYTES_PER_PARTICLE: f64 = 450.0;
+/// shipped cases measures 180 to 260 bytes a particle after one evaluation, the cell starts
+/// included; the figure is kept above that for the output buffers and the checkpoint's).
+pub const BYTES_PER_PARTICLE: f64 = 350.0;
 
 /// Bytes per cell of the cell grid (its `u32` cell start).
 pub const BYTES_PER_CELL: f64 = 4.0;

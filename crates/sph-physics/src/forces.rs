@@ -191,38 +191,85 @@ impl<K: Kernel> SchemeUser for Evaluate<'_, K> {
 }
 
 impl Nb {
-    /// The record of particle `i` of `ps` (the one function every packing goes through, so
-    /// that a record built on its own is the same to the bit as a packed one).
+    /// The record of particle `i` of `ps` (built as [`pack`] builds it, so the same to the
+    /// bit as a packed one).
     #[inline(always)]
     pub fn of(ps: &Particles, i: usize) -> Nb {
-        let inv_rho = 1.0 / ps.rho[i];
-        let vol = ps.mass[i] * inv_rho;
+        Columns::of(ps, i..i + 1).record(0)
+    }
+}
+
+/// The arrays [`Nb`] is built from, sliced to one range of particles (so that a loop over
+/// the range indexes them without a bounds check each).
+struct Columns<'a> {
+    x: &'a [f64],
+    z: &'a [f64],
+    vx: &'a [f64],
+    vz: &'a [f64],
+    rho: &'a [f64],
+    p: &'a [f64],
+    mass: &'a [f64],
+    kind: &'a [Kind],
+    phase: &'a [u8],
+    flags: &'a [u8],
+    body: &'a [u16],
+}
+
+impl<'a> Columns<'a> {
+    #[inline(always)]
+    fn of(ps: &'a Particles, r: Range<usize>) -> Self {
+        Columns {
+            x: &ps.x[r.clone()],
+            z: &ps.z[r.clone()],
+            vx: &ps.vx[r.clone()],
+            vz: &ps.vz[r.clone()],
+            rho: &ps.rho[r.clone()],
+            p: &ps.p[r.clone()],
+            mass: &ps.mass[r.clone()],
+            kind: &ps.kind[r.clone()],
+            phase: &ps.phase[r.clone()],
+            flags: &ps.flags[r.clone()],
+            body: &ps.body[r],
+        }
+    }
+
+    /// The record of the range's particle `k`.
+    #[inline(always)]
+    fn record(&self, k: usize) -> Nb {
+        let inv_rho = 1.0 / self.rho[k];
+        let vol = self.mass[k] * inv_rho;
         Nb {
-            x: ps.x[i],
-            z: ps.z[i],
-            vx: ps.vx[i],
-            vz: ps.vz[i],
-            rho: ps.rho[i],
+            x: self.x[k],
+            z: self.z[k],
+            vx: self.vx[k],
+            vz: self.vz[k],
+            rho: self.rho[k],
             inv_rho,
             vol,
-            pvol: ps.p[i] * vol,
-            mass: ps.mass[i],
-            wall: ps.kind[i] == Kind::Boundary,
-            phase: ps.phase[i],
-            flags: ps.flags[i],
-            body: ps.body[i],
+            pvol: self.p[k] * vol,
+            mass: self.mass[k],
+            wall: self.kind[k] == Kind::Boundary,
+            phase: self.phase[k],
+            flags: self.flags[k],
+            body: self.body[k],
         }
     }
 }
 
 /// Packs the records of the particles `span` into `nb` (`nb[k]` is particle `span.start + k`).
 fn pack(ps: &Particles, span: Range<usize>, nb: &mut Vec<Nb>) {
+    const PACK_CHUNK: usize = 2048;
     nb.resize(span.len(), Nb::default());
     let start = span.start;
-    nb.par_iter_mut()
+    nb.par_chunks_mut(PACK_CHUNK)
         .enumerate()
-        .with_min_len(4096)
-        .for_each(|(k, q)| *q = Nb::of(ps, start + k));
+        .for_each(|(c, out)| {
+            let a = start + c * PACK_CHUNK;
+            let cols = Columns::of(ps, a..a + out.len());
+            for (k, q) in out.iter_mut().enumerate() {
+                *q = cols.record(k);
+            }
+        });
 }
 
 /// Particles per block of the pair loop ([`pair_loop`]): at least [`MIN_BLOCK`], and four
@@ -240,23 +287,10 @@ const MIN_BLOCK: usize = 4096;
 /// one cell share their rows.
 const CHUNK: usize = 256;
 
-/// The particles the particles `block` (sorted order) can have as neighbours: from the
-/// first of their cells' rows to the last (the cells are sorted, so the span is contiguous).
+/// The particles the particles `block` (sorted order, not empty) can have as neighbours
+/// ([`CellList::span_of_cells`]: the cells are sorted, so the span is contiguous).
 fn neighbour_span(cells: &CellList, block: Range<usize>) -> Range<usize> {
-    let (mut lo, mut hi) = (block.start, block.end);
-    let mut last = usize::MAX;
-    for i in block {
-        let cell = cells.cell_of(i);
-        if cell == last {
-            continue;
-        }
-        last = cell;
-        for r in cells.rows_of(cell).iter().filter(|r| !r.is_empty()) {
-            lo = lo.min(r.start);
-            hi = hi.max(r.end);
-        }
-    }
-    lo..hi
+    cells.span_of_cells(cells.cell_of(block.start), cells.cell_of(block.end - 1))
 }
 
 /// `rows` as indices into records packed from particle `off` on (empty rows stay empty).
@@ -560,7 +594,7 @@ fn blocked_pair_loop<K: Kernel, T: PairTerm>(
         pack(ps, span.clone(), nb);
         let off = span.start;
         let lp = Loop::new(kernel, params, ps, &c0, nb, off, terms);
-        let dt = ax[lo..hi]
+        let speed = ax[lo..hi]
             .par_chunks_mut(CHUNK)
             .zip(az[lo..hi].par_chunks_mut(CHUNK))
             .zip(drho[lo..hi].par_chunks_mut(CHUNK))
@@ -569,7 +603,7 @@ fn blocked_pair_loop<K: Kernel, T: PairTerm>(
                 let base = lo + c * CHUNK;
                 let mut last = usize::MAX;
                 let mut ranges: Rows = Default::default();
-                let mut dt = f64::INFINITY;
+                let mut speed = 0.0f64;
                 for k in 0..oax.len() {
                     let i = base + k;
                     let cell = cells.cell_of(i);
@@ -581,12 +615,14 @@ fn blocked_pair_loop<K: Kernel, T: PairTerm>(
                     oax[k] = a;
                     oaz[k] = b;
                     odr[k] = d;
-                    dt = dt.min(h / (c0[ps.phase[i] as usize] + v));
+                    speed = speed.max(c0[ps.phase[i] as usize] + v);
                 }
-                dt
+                speed
             })
-            .reduce(|| f64::INFINITY, f64::min);
-        *dt_signal = dt_signal.min(dt);
+            .reduce(|| 0.0, f64::max);
+        // min_i h/s_i = h/max_i s_i to the bit (a rounded division is monotone in s), with
+        // one division a block
+        *dt_signal = dt_signal.min(h / speed);
         lo = hi;
     }
 }

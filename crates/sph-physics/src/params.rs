@@ -84,6 +84,18 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// The per-particle f64 arrays it saves at each step ([`crate::Particles`]' saved
+    /// state): the predictor–corrector x, z, u_x, u_z and ρ at the start of the step, Verlet
+    /// u_x, u_z and ρ of the step before.
+    pub fn saved_arrays(&self) -> usize {
+        match self {
+            Integrator::PredictorCorrector => 5,
+            Integrator::Verlet { .. } => 3,
+        }
+    }
+}
+
 /// Everything the force loop and the integrator need besides the particles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {

@@ -80,14 +80,15 @@ impl Built {
 
     /// The first time step (s) of a run of this case with the kernel `kernel`, and the heap
     /// bytes per particle the solver then holds (what one evaluation allocated, plus the
-    /// integrator's saved state of 5 f64). Not generic, so that a crate which asks (`sph
+    /// integrator's saved state, [`sph_physics::Integrator::saved_arrays`] f64). Not generic, so that a crate which asks (`sph
     /// check`) does not compile the pair loops again for every kernel and scheme.
     pub fn first_step(&self, kernel: sph_kernels::KernelKind) -> (f64, f64) {
         sph_kernels::with_kernel!(kernel, K => {
             let mut s: sph_physics::Solver<K> =
                 sph_physics::Solver::new(self.particles.clone(), self.params.clone(), self.limit);
             let dt = s.initial_dt();
-            (dt, s.bytes_per_particle() + 40.0)
+            let saved = 8 * self.params.integrator.saved_arrays();
+            (dt, s.bytes_per_particle() + saved as f64)
         })
     }
 }
