@@ -85,8 +85,9 @@ impl Workspace {
 }
 
 /// What the pair loop reads of a neighbour j, packed into one record per particle, built once
-/// per evaluation for each block of the loop (the block's particles and their neighbours): one base pointer in the loop instead of a dozen (no register spills), and
-/// 1/ρ, V = m/ρ and P V precomputed so the loop multiplies instead of dividing.
+/// per evaluation for each block of the loop (the block's particles and their neighbours):
+/// one base pointer in the loop instead of a dozen (no register spills), and 1/ρ, V = m/ρ
+/// and P V precomputed so the loop multiplies instead of dividing.
 #[derive(Clone, Copy, Debug, Default)]
 #[repr(C)]
 pub struct Nb {
@@ -273,8 +274,9 @@ fn pack(ps: &Particles, span: Range<usize>, nb: &mut Vec<Nb>) {
 }
 
 /// Particles per block of the pair loop ([`pair_loop`]): at least [`MIN_BLOCK`], and four
-/// cell rows' worth of particles (`n / nz` a row on average), so that the records packed
-/// for a block's neighbours above and below it add at most about half the block again.
+/// cell rows' worth of particles (`n / nz` a row on average), so that the rows packed for a
+/// block's neighbours below and above it (the grid's reach each side, 2 rows in the solver)
+/// add about as many records as the block again at most.
 fn block_len(n: usize, cells: &CellList) -> usize {
     let rows = cells.dims().1.max(1);
     (4 * n / rows).max(MIN_BLOCK).div_ceil(CHUNK) * CHUNK
