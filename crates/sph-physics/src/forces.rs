@@ -632,8 +632,7 @@ fn blocked_pair_loop<K: Kernel, T: PairTerm>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tests::{fluid, noise, params, phase, wall, DX};
-    use crate::{DensityDiffusion, ViscosityKind};
+    use crate::tests::two_phases_over_a_wall;
     use sph_kernels::WendlandC2;
 
     /// The scheme's loop in blocks of `block` particles.
@@ -670,33 +669,12 @@ mod tests {
 
     #[test]
     fn the_blocks_do_not_change_the_rates() {
-        // Two phases over a wall, jittered, moving: 1 800 fluid and 195 boundary particles.
-        let mut seed = 11u64;
+        // Two phases over a wall, jittered, moving: 1 800 fluid and 198 boundary particles.
+        let (list, p) = two_phases_over_a_wall(60, 30, 11, |_, z| z > 0.2);
         let mut ps = Particles::default();
-        for i in 0..60 {
-            for k in 0..30 {
-                let x = (i as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
-                let z = (k as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
-                let v = (0.1 * noise(&mut seed), 0.1 * noise(&mut seed));
-                let ph = u8::from(z > 0.2);
-                let rho = [1000.0, 800.0][ph as usize] * (1.0 + 0.002 * noise(&mut seed));
-                ps.push(fluid(x, z, v, rho, ph));
-            }
+        for q in list {
+            ps.push(q);
         }
-        for i in -3..62 {
-            for k in -3..0 {
-                ps.push(wall((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX, 1000.0));
-            }
-        }
-        let mut p = params(
-            vec![
-                phase(1000.0, 20.0, 1e-2, 50.0),
-                phase(800.0, 20.0, 5e-2, 50.0),
-            ],
-            ViscosityKind::Laminar,
-        );
-        p.gravity = (0.0, -9.81);
-        p.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
         for q in 0..ps.len() {
             ps.p[q] = p.phases[ps.phase[q] as usize].eos.pressure(ps.rho[q]);
         }

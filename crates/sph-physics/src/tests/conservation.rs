@@ -219,23 +219,9 @@ fn uniform_lattice_at_rest_stays_at_rest() {
 
 /// A jittered two-phase set with walls below and random velocities, built in the given order.
 fn jittered(reverse: bool) -> (Particles, Params) {
-    let mut seed = 7u64;
-    let mut list = Vec::new();
-    for i in 0..24 {
-        for k in 0..18 {
-            let x = (i as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
-            let z = (k as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
-            let v = (0.1 * noise(&mut seed), 0.1 * noise(&mut seed));
-            let ph = u8::from((x - 0.12).powi(2) + (z - 0.09).powi(2) < 0.05f64.powi(2));
-            let rho = [1000.0, 800.0][ph as usize] * (1.0 + 0.002 * noise(&mut seed));
-            list.push(fluid(x, z, v, rho, ph));
-        }
-    }
-    for i in -3..27 {
-        for k in -3..0 {
-            list.push(wall((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX, 1000.0));
-        }
-    }
+    let (mut list, mut p) = two_phases_over_a_wall(24, 18, 7, |x, z| {
+        (x - 0.12).powi(2) + (z - 0.09).powi(2) < 0.05f64.powi(2)
+    });
     if reverse {
         list.reverse();
     }
@@ -243,16 +229,7 @@ fn jittered(reverse: bool) -> (Particles, Params) {
     for q in list {
         ps.push(q);
     }
-    let mut p = params(
-        vec![
-            phase(1000.0, 20.0, 1e-2, 50.0),
-            phase(800.0, 20.0, 5e-2, 50.0),
-        ],
-        ViscosityKind::Laminar,
-    );
-    p.gravity = (0.0, -9.81);
     p.surface_tension = Some(0.3);
-    p.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
     (ps, p)
 }
 

@@ -82,6 +82,44 @@ pub(crate) fn noise(state: &mut u64) -> f64 {
     ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
+/// Two phases (ρ0 1000 and 800 kg/m³, μ 0.01 and 0.05 Pa·s) on an `nx` × `nz` lattice
+/// jittered by ±0.2 Δx, moving at up to 0.1 m/s, over three rows of wall particles; the
+/// lighter phase where `light(x, z)`: the particles in construction order, and laminar
+/// viscosity, gravity and Fourtakas's density diffusion.
+pub(crate) fn two_phases_over_a_wall(
+    nx: i32,
+    nz: i32,
+    mut seed: u64,
+    light: impl Fn(f64, f64) -> bool,
+) -> (Vec<NewParticle>, Params) {
+    let mut list = Vec::new();
+    for i in 0..nx {
+        for k in 0..nz {
+            let x = (i as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
+            let z = (k as f64 + 0.5 + 0.2 * noise(&mut seed)) * DX;
+            let v = (0.1 * noise(&mut seed), 0.1 * noise(&mut seed));
+            let ph = u8::from(light(x, z));
+            let rho = [1000.0, 800.0][ph as usize] * (1.0 + 0.002 * noise(&mut seed));
+            list.push(fluid(x, z, v, rho, ph));
+        }
+    }
+    for i in -3..nx + 3 {
+        for k in -3..0 {
+            list.push(wall((i as f64 + 0.5) * DX, (k as f64 + 0.5) * DX, 1000.0));
+        }
+    }
+    let mut p = params(
+        vec![
+            phase(1000.0, 20.0, 1e-2, 50.0),
+            phase(800.0, 20.0, 5e-2, 50.0),
+        ],
+        ViscosityKind::Laminar,
+    );
+    p.gravity = (0.0, -9.81);
+    p.density_diffusion = DensityDiffusion::Fourtakas { delta: 0.1 };
+    (list, p)
+}
+
 /// A solver over `ps` with a generous cell-grid limit.
 pub(crate) fn solver(ps: Particles, params: Params) -> Solver<WendlandC2> {
     let limit = Bounds {
