@@ -296,6 +296,11 @@ fn corpus() -> Vec<Input> {
         &["time.integrator=Verlet(euler: 3)"],
         &["time.integrator=Verlet"],
         &["time.integrator=Leapfrog"],
+        &["time.integrator=DualCriteria(advective_cfl: 0)"],
+        &["time.integrator=DualCriteria(advective_cfl: 2.5)"],
+        &["time.integrator=DualCriteria(advective_cfl: NaN)"],
+        &["time.integrator=DualCriteria(euler_every: 0)"],
+        &["time.integrator=DualCriteria(acoustic_cfl: 0.5)"],
     ] {
         v.push(set_input("dam-break.ron", sets, refused));
     }

@@ -171,6 +171,29 @@ fn verlet_restart_after_a_crash_is_bit_for_bit() {
     assert_crashes_restart_bit_for_bit(&case, &dir, &reference);
 }
 
+/// With dual-criteria time stepping a step is an advective step of Verlet sub-steps, and a run
+/// checkpoints only between advective steps whose next sub-step is an Euler step: a crash
+/// restarts from the last such point and writes the same files.
+#[test]
+fn dual_criteria_restart_after_a_crash_is_bit_for_bit() {
+    let mut case = checkpointed_case(&[wet_probe()]);
+    case.time.integrator = sph_case::Integrator::DualCriteria {
+        euler_every: 7,
+        advective_cfl: 0.25,
+    };
+    let dir = Scratch::new("restart-crash-dual");
+    let reference = run_through(&case, &dir.join("straight"));
+    assert_eq!(reference.diagnostics.rows().len(), 21);
+    let s = &reference.summary;
+    assert!(
+        s.force_evaluations > 3 * s.steps,
+        "several sub-steps an advective step: {} evaluations in {} steps",
+        s.force_evaluations,
+        s.steps
+    );
+    assert_crashes_restart_bit_for_bit(&case, &dir, &reference);
+}
+
 #[test]
 fn restart_with_a_probe_outside_the_fluid() {
     // a dry probe reads NaN: the checkpoint must carry it and the restart reproduce it

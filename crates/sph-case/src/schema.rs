@@ -105,7 +105,7 @@ pub struct Time {
 }
 
 /// The time integration scheme.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub enum Integrator {
     /// The seed paper's predictor–corrector (model.md eq. 22–24): two force evaluations per
@@ -120,6 +120,18 @@ pub enum Integrator {
         #[serde(default = "default_euler_every")]
         euler_every: u32,
     },
+    /// Dual-criteria time stepping (Zhang, Hu & Adams 2020): advective steps set by the flow's
+    /// speed, each made of Verlet acoustic sub-steps at `time.cfl`; shifting, the Shepard
+    /// filter and surface tension once per advective step
+    /// (`sph-physics/src/zhang_hu_adams2020.rs`).
+    DualCriteria {
+        /// Acoustic sub-steps between Euler steps, 1 to 1000; default 40.
+        #[serde(default = "default_euler_every")]
+        euler_every: u32,
+        /// The advective step's Courant number, in (0, 1]; default 0.25.
+        #[serde(default = "default_advective_cfl")]
+        advective_cfl: f64,
+    },
 }
 
 /// DualSPHysics's default number of steps between Verlet's Euler steps.
@@ -129,12 +141,21 @@ fn default_euler_every() -> u32 {
     DEFAULT_EULER_EVERY
 }
 
+/// Zhang, Hu & Adams's advective Courant number, the dual-criteria default.
+pub const DEFAULT_ADVECTIVE_CFL: f64 = 0.25;
+
+fn default_advective_cfl() -> f64 {
+    DEFAULT_ADVECTIVE_CFL
+}
+
 impl Integrator {
     /// Force evaluations per step.
     pub fn evaluations_per_step(self) -> u32 {
         match self {
             Integrator::PredictorCorrector => 2,
             Integrator::Verlet { .. } => 1,
+            // one a sub-step: the estimate's steps are acoustic ones
+            Integrator::DualCriteria { .. } => 1,
         }
     }
 
@@ -143,6 +164,7 @@ impl Integrator {
         match self {
             Integrator::PredictorCorrector => "predictor-corrector",
             Integrator::Verlet { .. } => "Verlet",
+            Integrator::DualCriteria { .. } => "dual-criteria",
         }
     }
 
@@ -161,6 +183,14 @@ impl Integrator {
             }
             Integrator::Verlet { euler_every } => format!(
                 "{}, 1 force evaluation a step, an Euler step every {euler_every}",
+                self.name()
+            ),
+            Integrator::DualCriteria {
+                euler_every,
+                advective_cfl,
+            } => format!(
+                "{}, advective steps at C_ad = {advective_cfl} of Verlet sub-steps \
+                 (1 force evaluation each, an Euler step every {euler_every} or more)",
                 self.name()
             ),
         }

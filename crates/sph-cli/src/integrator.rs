@@ -10,6 +10,9 @@ pub enum IntegratorArg {
     Verlet,
     /// The paper's predictor–corrector (two force evaluations a step).
     PredictorCorrector,
+    /// Dual-criteria time stepping: advective steps at the case format's default Courant
+    /// number of Verlet acoustic sub-steps (one force evaluation each).
+    DualCriteria,
 }
 
 impl IntegratorArg {
@@ -20,6 +23,10 @@ impl IntegratorArg {
                 euler_every: sph_case::DEFAULT_EULER_EVERY,
             },
             IntegratorArg::PredictorCorrector => sph_case::Integrator::PredictorCorrector,
+            IntegratorArg::DualCriteria => sph_case::Integrator::DualCriteria {
+                euler_every: sph_case::DEFAULT_EULER_EVERY,
+                advective_cfl: sph_case::schema::DEFAULT_ADVECTIVE_CFL,
+            },
         }
     }
 }

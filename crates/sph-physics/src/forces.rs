@@ -130,6 +130,28 @@ impl Rates {
         self.az.resize(n, 0.0);
         self.drho.resize(n, 0.0);
     }
+
+    /// `n` zero rates, no signal-speed limit.
+    fn zero(&mut self, n: usize) {
+        for v in [&mut self.ax, &mut self.az, &mut self.drho] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        self.dt_signal = f64::INFINITY;
+    }
+}
+
+/// Which parts of the scheme an evaluation runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parts {
+    /// The pair loop, then the post terms adding to its accelerations.
+    All,
+    /// The pair loop only: [`Rates::dt_limit`] is the pair terms' limit.
+    PairTerms,
+    /// The post terms only (surface tension), into zeroed rates: the accelerations are the
+    /// post terms' alone, dρ/dt is zero, [`Rates::dt_signal`] infinite and
+    /// [`Rates::dt_limit`] the post terms' limit.
+    PostTerms,
 }
 
 /// Evaluates all rates for the current state. `cells` must have been sorted on the current
@@ -142,6 +164,20 @@ pub fn compute_rates<K: Kernel>(
     rates: &mut Rates,
     work: &mut Workspace,
 ) {
+    compute_parts(kernel, params, particles, cells, rates, work, Parts::All);
+}
+
+/// [`compute_rates`] for the `parts` of the scheme only (the dual-criteria integrator holds
+/// the post terms over an advective step, [`crate::zhang_hu_adams2020`]).
+pub fn compute_parts<K: Kernel>(
+    kernel: &K,
+    params: &Params,
+    particles: &Particles,
+    cells: &CellList,
+    rates: &mut Rates,
+    work: &mut Workspace,
+    parts: Parts,
+) {
     with_scheme(
         params,
         Evaluate {
@@ -151,6 +187,7 @@ pub fn compute_rates<K: Kernel>(
             cells,
             rates,
             work,
+            parts,
         },
     );
 }
@@ -163,6 +200,7 @@ struct Evaluate<'a, K> {
     cells: &'a CellList,
     rates: &'a mut Rates,
     work: &'a mut Workspace,
+    parts: Parts,
 }
 
 impl<K: Kernel> SchemeUser for Evaluate<'_, K> {
@@ -176,18 +214,30 @@ impl<K: Kernel> SchemeUser for Evaluate<'_, K> {
             cells,
             rates,
             work,
+            parts,
         } = self;
-        pair_loop(
-            kernel,
-            params,
-            particles,
-            cells,
-            rates,
-            &mut work.nb,
-            &terms,
-        );
-        post.apply(kernel, particles, cells, work, rates);
-        rates.dt_limit = terms.dt_limit().min(post.dt_limit());
+        if parts == Parts::PostTerms {
+            rates.zero(particles.len());
+        } else {
+            pair_loop(
+                kernel,
+                params,
+                particles,
+                cells,
+                rates,
+                &mut work.nb,
+                &terms,
+            );
+        }
+        if parts == Parts::PairTerms {
+            rates.dt_limit = terms.dt_limit();
+        } else {
+            post.apply(kernel, particles, cells, work, rates);
+            rates.dt_limit = match parts {
+                Parts::PostTerms => post.dt_limit(),
+                _ => terms.dt_limit().min(post.dt_limit()),
+            };
+        }
     }
 }
 

@@ -11,7 +11,8 @@
 //! (`RepulsiveWalls`), [`molteni_colagrossi2009`] and [`fourtakas2019`] (optional density
 //! diffusion), [`morris2000`] (surface tension, eq. 9–18, a post-pass term), [`tait`]
 //! (eq. 19), [`shepard`] (density filter), [`monaghan1989`] (predictor–corrector, eq. 22–24,
-//! and Δt), [`verlet1967`] (Verlet, one force evaluation per step), [`altomare2017`] (damping zone), [`monaghan2003`] (floating rigid bodies).
+//! and Δt), [`verlet1967`] (Verlet, one force evaluation per step), [`zhang_hu_adams2020`] (dual-criteria
+//! time stepping: advective steps of Verlet acoustic sub-steps), [`altomare2017`] (damping zone), [`monaghan2003`] (floating rigid bodies).
 //!
 //! The pair loop ([`forces`]) is generic over a scheme, a tuple of [`terms::PairTerm`]s that
 //! [`scheme::with_scheme`] assembles from [`Params`]; [`forces`] documents, step by step,
@@ -49,6 +50,7 @@ pub mod sun2018;
 pub mod tait;
 pub mod terms;
 pub mod verlet1967;
+pub mod zhang_hu_adams2020;
 
 pub use altomare2017::DampingZone;
 pub use body_motion::{BodyMotion, NoBodies};

@@ -70,7 +70,7 @@ pub enum Shifting {
 }
 
 /// The time integration, a case option (`time.integrator`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Integrator {
     /// The predictor–corrector of [`crate::monaghan1989`] (model.md eq. 22–24): two force
     /// evaluations per step (the paper's).
@@ -82,6 +82,14 @@ pub enum Integrator {
         /// Steps between Euler steps (≥ 1; DualSPHysics's default 40).
         euler_every: u32,
     },
+    /// Dual-criteria time stepping ([`crate::zhang_hu_adams2020`]): advective steps set by
+    /// the flow's speed, each made of Verlet acoustic sub-steps set by the sound speed.
+    DualCriteria {
+        /// Acoustic sub-steps between Verlet's Euler steps (≥ 1), as `Verlet`'s.
+        euler_every: u32,
+        /// The advective step's Courant number C_ad in (0, 1] (Zhang et al.'s 0.25).
+        advective_cfl: f64,
+    },
 }
 
 impl Integrator {
@@ -92,6 +100,8 @@ impl Integrator {
         match self {
             Integrator::PredictorCorrector => 5,
             Integrator::Verlet { .. } => 3,
+            // and the advective terms held over the advective step (a_x, a_z)
+            Integrator::DualCriteria { .. } => 5,
         }
     }
 }

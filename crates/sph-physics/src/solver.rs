@@ -1,8 +1,9 @@
 //! The solver state and one time step: neighbour sort, rates, predictor, sort, rates,
-//! corrector (two force evaluations per step), or with Verlet sort, rates, step (one).
+//! corrector (two force evaluations per step), or with Verlet sort, rates, step (one), or with
+//! dual criteria an advective step of Verlet acoustic sub-steps ([`crate::zhang_hu_adams2020`]).
 
 use crate::english2021::{extrapolate_walls, WallExtrapolation};
-use crate::forces::{compute_rates, Rates, Workspace};
+use crate::forces::{compute_parts, Parts, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
 use crate::params::{Integrator, Params, Shifting, WallModel};
@@ -10,6 +11,7 @@ use crate::particles::{Kind, Particles};
 use crate::shepard::{shepard_filter, WallsFilter};
 use crate::sun2017::{shift_particles, ShiftWork};
 use crate::verlet1967::{self, VerletStep};
+use crate::zhang_hu_adams2020 as dual;
 use rayon::prelude::*;
 use sph_kernels::Kernel;
 use sph_neighbours::{Bounds, CellList};
@@ -49,6 +51,14 @@ pub struct Solver<K: Kernel> {
     /// particles' saved arrays hold no level before the current one (at the start and after
     /// a restore).
     since_euler: Option<u32>,
+    /// With Verlet and dual criteria: the last Verlet step's Δt (with dual criteria the last
+    /// acoustic sub-step's; `last_dt` is the advective step's).
+    sub_dt: f64,
+    /// With dual criteria: the post terms' rates at the start of the advective step.
+    post: Rates,
+    /// The run's next output time, which a dual-criteria step does not pass (s; infinite if
+    /// none is set).
+    horizon: f64,
 }
 
 impl<K: Kernel> Solver<K> {
@@ -75,6 +85,9 @@ impl<K: Kernel> Solver<K> {
             loads: vec![BodyLoad::default(); params.floating.len()],
             rigid_prev: params.floating.iter().map(RigidState::at_rest).collect(),
             since_euler: None,
+            sub_dt: 0.0,
+            post: Rates::default(),
+            horizon: f64::INFINITY,
             params,
         }
     }
@@ -135,7 +148,7 @@ impl<K: Kernel> Solver<K> {
     pub fn initial_dt(&mut self) -> f64 {
         self.sort();
         self.set_walls(&crate::NoBodies, self.time);
-        self.evaluate();
+        self.evaluate(Parts::All);
         time_step(&self.params, &self.particles, &self.rates)
     }
 
@@ -157,15 +170,17 @@ impl<K: Kernel> Solver<K> {
         );
     }
 
-    /// One force evaluation of the current (sorted) state into `self.rates`.
-    fn evaluate(&mut self) {
-        compute_rates(
+    /// One force evaluation (the scheme's `parts`) of the current (sorted) state into
+    /// `self.rates`.
+    fn evaluate(&mut self, parts: Parts) {
+        compute_parts(
             &self.kernel,
             &self.params,
             &self.particles,
             &self.cells,
             &mut self.rates,
             &mut self.work,
+            parts,
         );
     }
 
@@ -180,6 +195,10 @@ impl<K: Kernel> Solver<K> {
         match self.params.integrator {
             Integrator::PredictorCorrector => self.step_predictor_corrector(motion),
             Integrator::Verlet { euler_every } => self.step_verlet(motion, euler_every),
+            Integrator::DualCriteria {
+                euler_every,
+                advective_cfl,
+            } => self.step_dual(motion, euler_every, advective_cfl),
         }
     }
 
@@ -221,22 +240,31 @@ impl<K: Kernel> Solver<K> {
     /// restore, the one after a Shepard filter (which filters the current density only: a
     /// central step would carry the unfiltered level before it on), and one every
     /// `euler_every` steps or sooner where the viscosity needs it
-    /// ([`verlet1967::cycle_length`], at the last Δt).
+    /// ([`verlet1967::cycle_length`], at the last Verlet step's Δt).
     fn next_is_euler(&self, euler_every: u32) -> bool {
         match self.since_euler {
             None => true,
             Some(k) => {
-                k >= verlet1967::cycle_length(&self.params, self.last_dt, euler_every)
+                k >= verlet1967::cycle_length(&self.params, self.sub_dt, euler_every)
                     || self.shepard_due()
             }
         }
     }
 
     /// One force evaluation of the prepared state at `t` (walls set, loads on the floating
-    /// bodies taken) and the step it allows: (the bodies' accelerations, Δt).
-    fn evaluate_at(&mut self, motion: &dyn BodyMotion, t: f64) -> (Vec<[f64; 3]>, f64) {
+    /// bodies taken) and the step it allows: (the bodies' accelerations, Δt). With
+    /// `Parts::PairTerms` the held post terms are added ([`dual::add_held`]).
+    fn evaluate_at(
+        &mut self,
+        motion: &dyn BodyMotion,
+        t: f64,
+        parts: Parts,
+    ) -> (Vec<[f64; 3]>, f64) {
         self.set_walls(motion, t);
-        self.evaluate();
+        self.evaluate(parts);
+        if parts == Parts::PairTerms {
+            dual::add_held(&self.particles, &mut self.rates);
+        }
         self.force_evaluations += 1;
         let a = self.body_accelerations(motion, t);
         let dt = time_step(&self.params, &self.particles, &self.rates)
@@ -249,7 +277,7 @@ impl<K: Kernel> Solver<K> {
         // the saved state is stale here: it is overwritten below
         self.prepare(false);
         let t = self.time;
-        let (a_n, dt) = self.evaluate_at(motion, t);
+        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All);
         save_state(&mut self.particles);
         let saved = std::mem::take(&mut self.rigid);
         self.rigid = advance_bodies(&saved, &a_n, dt, Stage::Predictor);
@@ -263,7 +291,7 @@ impl<K: Kernel> Solver<K> {
         );
         self.sort();
         self.set_walls(motion, t + 0.5 * dt);
-        self.evaluate();
+        self.evaluate(Parts::All);
         self.force_evaluations += 1;
         let a_half = self.body_accelerations(motion, t + 0.5 * dt);
         self.rigid = advance_bodies(&saved, &a_half, dt, Stage::CorrectorFinal);
@@ -285,15 +313,30 @@ impl<K: Kernel> Solver<K> {
         // the level before the step is needed by a central step only
         self.prepare(central);
         let t = self.time;
-        let (a_n, dt) = self.evaluate_at(motion, t);
+        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All);
+        self.verlet_advance(motion, t, dt, &a_n, central);
+        self.finish_step(t, dt)
+    }
+
+    /// Advances the particles and the floating bodies (accelerations `a_n`) by one Verlet step
+    /// of Δt = `dt` from `t` with the current rates: a central step if `central`, an Euler
+    /// step otherwise.
+    fn verlet_advance(
+        &mut self,
+        motion: &dyn BodyMotion,
+        t: f64,
+        dt: f64,
+        a_n: &[[f64; 3]],
+        central: bool,
+    ) {
         let step = if central {
             VerletStep::Central {
-                span: self.last_dt + dt,
+                span: self.sub_dt + dt,
             }
         } else {
             VerletStep::Euler
         };
-        let next: Vec<RigidState> = (self.rigid.iter().zip(&self.rigid_prev).zip(&a_n))
+        let next: Vec<RigidState> = (self.rigid.iter().zip(&self.rigid_prev).zip(a_n))
             .map(|((s, p), &a)| verlet1967::advance_body(s, p, a, dt, step))
             .collect();
         self.rigid_prev = std::mem::replace(&mut self.rigid, next);
@@ -310,7 +353,55 @@ impl<K: Kernel> Solver<K> {
         } else {
             1
         });
-        self.finish_step(t, dt)
+        self.sub_dt = dt;
+    }
+
+    /// One advective step of dual-criteria time stepping ([`crate::zhang_hu_adams2020`]):
+    /// the advective work (sort, shifting, Shepard filter, the post terms held), then Verlet
+    /// acoustic sub-steps, each sorted and evaluated without the post terms, until the
+    /// advective step is covered.
+    fn step_dual(&mut self, motion: &dyn BodyMotion, euler_every: u32, advective_cfl: f64) -> f64 {
+        let mut central = !self.next_is_euler(euler_every);
+        // the saved arrays hold the level before the step and the held post terms
+        self.prepare(true);
+        compute_parts(
+            &self.kernel,
+            &self.params,
+            &self.particles,
+            &self.cells,
+            &mut self.post,
+            &mut self.work,
+            Parts::PostTerms,
+        );
+        dual::hold(&mut self.particles, &self.post);
+        let t0 = self.time;
+        let (mut t, mut span) = (t0, None);
+        loop {
+            if span.is_some() {
+                self.sort_with(true);
+            }
+            let (a_n, dt_ac) = self.evaluate_at(motion, t, Parts::PairTerms);
+            let span = *span.get_or_insert_with(|| {
+                let dt_ad = dual::advective_dt(
+                    &self.params,
+                    &self.particles,
+                    &self.rates,
+                    self.post.dt_limit,
+                    advective_cfl,
+                );
+                dual::Span::new(t0, dt_ad, dt_ac, self.horizon)
+            });
+            let (dt, last) = span.substep(t - t0, dt_ac);
+            self.verlet_advance(motion, t, dt, &a_n, central);
+            t += dt;
+            if last {
+                return self.finish_step(t0, t - t0);
+            }
+            // within the step only a viscous fluid's cycle forces an Euler step
+            central = self
+                .since_euler
+                .is_some_and(|k| k < verlet1967::cycle_length(&self.params, self.sub_dt, u32::MAX));
+        }
     }
 
     /// Counts a step of Δt = `dt` from `t`; returns Δt.
@@ -328,7 +419,14 @@ impl<K: Kernel> Solver<K> {
         match self.params.integrator {
             Integrator::PredictorCorrector => true,
             Integrator::Verlet { euler_every } => self.next_is_euler(euler_every),
+            Integrator::DualCriteria { euler_every, .. } => self.next_is_euler(euler_every),
         }
+    }
+
+    /// Sets the run's next output time, which a dual-criteria step does not pass
+    /// ([`crate::zhang_hu_adams2020`]); the other integrators' steps are not changed by it.
+    pub fn set_horizon(&mut self, t: f64) {
+        self.horizon = t;
     }
 
     /// Forgets the level before the current one (a restored state has none): the next Verlet

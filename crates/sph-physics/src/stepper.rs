@@ -22,12 +22,21 @@ pub trait Stepper {
     fn time(&self) -> f64;
     /// Completed steps.
     fn steps(&self) -> u64;
+    /// Completed time steps of the sound-speed criterion: [`Stepper::steps`] by default; the
+    /// acoustic sub-steps of dual-criteria time stepping ([`crate::zhang_hu_adams2020`]), whose
+    /// [`Stepper::step`] is an advective step.
+    fn acoustic_steps(&self) -> u64 {
+        self.steps()
+    }
     /// The last Δt (s); 0 before the first step.
     fn last_dt(&self) -> f64;
     /// Force evaluations so far.
     fn force_evaluations(&self) -> u64;
     /// Heap bytes per particle the backend holds (for the run's summary).
     fn bytes_per_particle(&self) -> f64;
+    /// The run's next output time (s): a backend whose steps can be long against the output
+    /// intervals (dual-criteria time stepping) does not step past it; ignored by default.
+    fn set_horizon(&mut self, _t: f64) {}
     /// Takes up a saved state (a checkpoint's), replacing the particles and the counters.
     fn restore(&mut self, state: StepperState);
     /// Takes the particles at the positions `keep` marks false (in the order of
@@ -79,6 +88,9 @@ impl<T: Stepper + ?Sized> Stepper for Box<T> {
     fn steps(&self) -> u64 {
         (**self).steps()
     }
+    fn acoustic_steps(&self) -> u64 {
+        (**self).acoustic_steps()
+    }
     fn last_dt(&self) -> f64 {
         (**self).last_dt()
     }
@@ -87,6 +99,9 @@ impl<T: Stepper + ?Sized> Stepper for Box<T> {
     }
     fn bytes_per_particle(&self) -> f64 {
         (**self).bytes_per_particle()
+    }
+    fn set_horizon(&mut self, t: f64) {
+        (**self).set_horizon(t)
     }
     fn restore(&mut self, state: StepperState) {
         (**self).restore(state)
@@ -119,6 +134,14 @@ impl<K: Kernel> Stepper for Solver<K> {
         self.steps
     }
 
+    fn acoustic_steps(&self) -> u64 {
+        match self.params.integrator {
+            // one force evaluation a sub-step
+            crate::Integrator::DualCriteria { .. } => self.force_evaluations,
+            _ => self.steps,
+        }
+    }
+
     fn last_dt(&self) -> f64 {
         self.last_dt
     }
@@ -129,6 +152,10 @@ impl<K: Kernel> Stepper for Solver<K> {
 
     fn bytes_per_particle(&self) -> f64 {
         Solver::bytes_per_particle(self)
+    }
+
+    fn set_horizon(&mut self, t: f64) {
+        Solver::set_horizon(self, t)
     }
 
     fn restore(&mut self, s: StepperState) {

@@ -288,6 +288,13 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
             sph_case::schema::Integrator::Verlet { euler_every } => {
                 Integrator::Verlet { euler_every }
             }
+            sph_case::schema::Integrator::DualCriteria {
+                euler_every,
+                advective_cfl,
+            } => Integrator::DualCriteria {
+                euler_every,
+                advective_cfl,
+            },
         },
         dt_max: case.time.dt_max.unwrap_or(f64::INFINITY),
         shepard_interval: f.shepard_interval,

@@ -286,6 +286,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         let ckpt_every = self.case.output.checkpoint_wall_s.unwrap_or(600.0);
         let start = Instant::now();
         let steps0 = self.solver.steps();
+        let acoustic0 = self.solver.acoustic_steps();
         let mut last_ckpt = Instant::now();
         let mut last_report = Instant::now();
         loop {
@@ -300,6 +301,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             if done {
                 break;
             }
+            self.solver.set_horizon(self.next_output(end));
             let dt = self.solver.step(&self.built.motion);
             let dt_first = *self.dt_first.get_or_insert(dt);
             let mut stop = first_non_finite(&self.solver);
@@ -316,7 +318,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
                 self.write_tables()?;
                 let summary = self.summary(
                     start.elapsed().as_secs_f64(),
-                    self.solver.steps() - steps0,
+                    self.solver.acoustic_steps() - acoustic0,
                     Some(e.to_string()),
                 );
                 let path = self.opts.out_dir.join("summary.json");
@@ -346,10 +348,23 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             }
         }
         progress.finish();
-        self.finish(start.elapsed().as_secs_f64(), self.solver.steps() - steps0)
+        self.finish(
+            start.elapsed().as_secs_f64(),
+            self.solver.acoustic_steps() - acoustic0,
+        )
     }
 
     /// One diagnostics sample: every recorder's row, then the observer.
+    /// The next time something is written: a diagnostics sample, a VTU frame or the end.
+    fn next_output(&self, end: f64) -> f64 {
+        let vtu = if self.sched.vtu_dt > 0.0 {
+            self.sched.next_vtu
+        } else {
+            f64::INFINITY
+        };
+        self.sched.next_diag.min(vtu).min(end)
+    }
+
     fn sample(&mut self, observer: &mut (dyn FnMut(&Sample) + Send)) -> Result<()> {
         let s = &self.solver;
         let t = s.time();
@@ -417,7 +432,8 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             .map_err(io_at("writing", &path))
     }
 
-    /// The run's `summary.json` after `steps` steps in `wall` seconds; `stopped`: why it
+    /// The run's `summary.json` after `steps` time steps ([`Stepper::acoustic_steps`]) in
+    /// `wall` seconds; `stopped`: why it
     /// stopped before its end, if it did.
     fn summary(&self, wall: f64, steps: u64, stopped: Option<String>) -> Summary {
         let s = &self.solver;

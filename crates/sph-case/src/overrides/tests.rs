@@ -301,6 +301,10 @@ fn an_integrator_s_set_selects_it() {
     for want in [
         Integrator::PredictorCorrector,
         Integrator::Verlet { euler_every: 7 },
+        Integrator::DualCriteria {
+            euler_every: 9,
+            advective_cfl: 0.5,
+        },
     ] {
         let c = set(&[want.set().as_str()]).unwrap();
         assert_eq!(c.time.integrator, want, "{}", want.set());

@@ -142,7 +142,26 @@ fn check_time(c: &mut Checker, t: &Time) {
     if let Some(dt) = t.dt_max {
         c.positive("time.dt_max", dt, "a largest time step > 0 (s)");
     }
-    if let Integrator::Verlet { euler_every } = t.integrator {
+    let euler_every = match t.integrator {
+        Integrator::PredictorCorrector => None,
+        Integrator::Verlet { euler_every } => Some(euler_every),
+        Integrator::DualCriteria {
+            euler_every,
+            advective_cfl,
+        } => {
+            if !(advective_cfl.is_finite() && advective_cfl > 0.0 && advective_cfl <= 1.0) {
+                c.err(
+                    "time.integrator.advective_cfl",
+                    format!(
+                        "expected an advective Courant number in (0, 1], found {}",
+                        num(advective_cfl)
+                    ),
+                );
+            }
+            Some(euler_every)
+        }
+    };
+    if let Some(euler_every) = euler_every {
         if !(1..=1000).contains(&euler_every) {
             c.err(
                 "time.integrator.euler_every",

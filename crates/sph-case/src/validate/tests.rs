@@ -583,6 +583,23 @@ fn time() {
     }
     c.time.integrator = crate::schema::Integrator::Verlet { euler_every: 40 };
     assert_eq!(validate(&c), vec![]);
+    for bad in [0.0, 1.5, -0.25, f64::NAN, f64::INFINITY] {
+        c.time.integrator = crate::schema::Integrator::DualCriteria {
+            euler_every: 40,
+            advective_cfl: bad,
+        };
+        assert!(one(&c, "time.integrator.advective_cfl").contains("(0, 1]"));
+    }
+    c.time.integrator = crate::schema::Integrator::DualCriteria {
+        euler_every: 0,
+        advective_cfl: 0.25,
+    };
+    assert!(one(&c, "time.integrator.euler_every").contains("1 to 1000"));
+    c.time.integrator = crate::schema::Integrator::DualCriteria {
+        euler_every: 40,
+        advective_cfl: 1.0,
+    };
+    assert_eq!(validate(&c), vec![]);
 }
 
 #[test]

@@ -190,6 +190,13 @@ mod tests {
                 IntegratorArg::PredictorCorrector,
                 sph_case::Integrator::PredictorCorrector,
             ),
+            (
+                IntegratorArg::DualCriteria,
+                sph_case::Integrator::DualCriteria {
+                    euler_every: sph_case::DEFAULT_EULER_EVERY,
+                    advective_cfl: 0.25,
+                },
+            ),
         ] {
             let set = i.integrator().set();
             let c = sph_case::apply_overrides(&case, std::slice::from_ref(&set))

@@ -18,7 +18,7 @@ pub struct Summary {
     pub fluid_particles: usize,
     /// Number of boundary (wall) particles.
     pub boundary_particles: usize,
-    /// Number of time steps taken.
+    /// Number of time steps taken (with dual-criteria time stepping: advective steps).
     pub steps: u64,
     /// Number of force (right-hand side) evaluations, which can exceed `steps` for multi-stage
     /// integrators.
@@ -29,7 +29,8 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Simulated (physical) time reached, in seconds.
     pub simulated_time_s: f64,
-    /// Throughput: `particles * steps / wall_time_s`.
+    /// Throughput: `particles * steps / wall_time_s` (with dual criteria the steps are the
+    /// acoustic sub-steps, one per force evaluation).
     pub particle_steps_per_s: f64,
     /// Throughput counting only fluid particles: `fluid_particles * steps / wall_time_s`.
     pub fluid_particle_steps_per_s: f64,
