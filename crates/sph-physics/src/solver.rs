@@ -9,6 +9,7 @@ use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, P
 use crate::params::{Integrator, Params, Shifting, WallModel};
 use crate::particles::{Kind, Particles};
 use crate::shepard::{shepard_filter, WallsFilter};
+use crate::stepper::Stepper;
 use crate::sun2017::{shift_particles, ShiftWork};
 use crate::verlet1967::{self, VerletStep};
 use crate::zhang_hu_adams2020 as dual;
@@ -227,13 +228,14 @@ impl<K: Kernel> Solver<K> {
         }
     }
 
-    /// Whether the Shepard filter runs before the next step.
+    /// Whether the Shepard filter runs before the next step: every `shepard_interval` steps,
+    /// with dual criteria every `shepard_interval` acoustic sub-steps (an advective step ends
+    /// where their count reaches a multiple of it).
     fn shepard_due(&self) -> bool {
+        let n = Stepper::acoustic_steps(self);
         self.params.shepard_interval > 0
-            && self.steps > 0
-            && self
-                .steps
-                .is_multiple_of(self.params.shepard_interval as u64)
+            && n > 0
+            && n.is_multiple_of(self.params.shepard_interval as u64)
     }
 
     /// With Verlet: whether the next step is an Euler step: the first, the first after a
@@ -394,7 +396,9 @@ impl<K: Kernel> Solver<K> {
             let (dt, last) = span.substep(t - t0, dt_ac);
             self.verlet_advance(motion, t, dt, &a_n, central);
             t += dt;
-            if last {
+            // the step also ends where the Shepard filter falls due, so that the filter keeps
+            // its interval in sub-steps
+            if last || self.shepard_due() {
                 return self.finish_step(t0, t - t0);
             }
             // within the step only a viscous fluid's cycle forces an Euler step

@@ -7,9 +7,13 @@
 //!
 //! - **Once per advective step**: the sort that starts it (the cell list, and with it the
 //!   neighbour search, is rebuilt at every sub-step too: see below), particle shifting
-//!   ([`crate::sun2017`], with Δt_ad as its step), the Shepard filter ([`crate::shepard`], its
-//!   `shepard_interval` counted in advective steps: a density reinitialisation, which Zhang et
-//!   al. do at every advective step) and the post terms (Morris surface tension,
+//!   ([`crate::sun2017`], with Δt_ad as its step), the Shepard filter ([`crate::shepard`], a
+//!   density reinitialisation, as Zhang et al. do at advective steps; its `shepard_interval`
+//!   counts acoustic sub-steps, and an advective step ends at the sub-step that brings their
+//!   count to a multiple of it, so the filter runs as often in time as with single steps:
+//!   counted in advective steps it ran 12 times less often and the coarse flume's waves lost
+//!   −6.3 / −8.0 / −9.9 % of their height at 1, 1.5 and 2 L, against Verlet's −3.7 / −3.9 /
+//!   −5.5 %) and the post terms (Morris surface tension,
 //!   [`crate::morris2000`], model.md eq. 12–14), whose acceleration is **held** over the step's
 //!   sub-steps (kept with the particles in their saved arrays 0 and 1, permuted at each sort).
 //!   The run loop samples its diagnostics between advective steps.
