@@ -309,6 +309,42 @@ mod tests {
         assert_eq!(pair.dt_limit.min(post.dt_limit), whole.dt_limit);
     }
 
+    /// A solver's advective steps: several sub-steps each, ending at every multiple of the
+    /// Shepard interval (so the filter keeps its interval in sub-steps) and on the horizon.
+    #[test]
+    fn advective_steps_end_where_the_filter_falls_due_and_on_the_horizon() {
+        use crate::tests::{solver, two_phases_over_a_wall};
+        use crate::{Integrator, NoBodies, Stepper};
+        let (list, mut p) = two_phases_over_a_wall(20, 10, 3, |_, z| z > 0.06);
+        p.surface_tension = Some(0.07);
+        p.shepard_interval = 7;
+        p.integrator = Integrator::DualCriteria {
+            euler_every: 40,
+            advective_cfl: 0.25,
+        };
+        let mut ps = Particles::default();
+        for q in list {
+            ps.push(q);
+        }
+        let mut s = solver(ps, p);
+        let mut ends = vec![0];
+        while s.acoustic_steps() < 60 {
+            s.step(&NoBodies);
+            ends.push(s.acoustic_steps());
+        }
+        assert_eq!(s.steps as usize, ends.len() - 1);
+        let longest = ends.windows(2).map(|w| w[1] - w[0]).max().unwrap();
+        assert!(longest > 1, "sub-steps an advective step: {ends:?}");
+        for k in (7..=*ends.last().unwrap()).step_by(7) {
+            assert!(ends.contains(&k), "no step ends at sub-step {k}: {ends:?}");
+        }
+        // a horizon within the next step is landed on
+        let t = s.time + 0.5 * s.last_dt;
+        s.set_horizon(t);
+        s.step(&NoBodies);
+        assert!((s.time - t).abs() < 1e-15 * t, "{} against {t}", s.time);
+    }
+
     #[test]
     fn held_accelerations_go_to_the_fluid_only() {
         let mut ps = Particles::default();
