@@ -192,6 +192,18 @@ pub fn compute_parts<K: Kernel>(
     );
 }
 
+/// Whether the scheme of `params` has a post term that adds anything (surface tension).
+pub fn has_post_terms(params: &Params) -> bool {
+    struct Ask;
+    impl SchemeUser for Ask {
+        type Output = bool;
+        fn run<T: PairTerm, P: PostTerm>(self, _terms: T, post: P) -> bool {
+            post.is_active()
+        }
+    }
+    with_scheme(params, Ask)
+}
+
 /// One evaluation, run with the scheme [`with_scheme`] picks.
 struct Evaluate<'a, K> {
     kernel: &'a K,

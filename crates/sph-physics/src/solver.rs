@@ -3,7 +3,7 @@
 //! dual criteria an advective step of Verlet acoustic sub-steps ([`crate::zhang_hu_adams2020`]).
 
 use crate::english2021::{extrapolate_walls, WallExtrapolation};
-use crate::forces::{compute_parts, Parts, Rates, Workspace};
+use crate::forces::{compute_parts, has_post_terms, Parts, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
 use crate::params::{Integrator, Params, Shifting, WallModel};
@@ -254,17 +254,18 @@ impl<K: Kernel> Solver<K> {
     }
 
     /// One force evaluation of the prepared state at `t` (walls set, loads on the floating
-    /// bodies taken) and the step it allows: (the bodies' accelerations, Δt). With
-    /// `Parts::PairTerms` the held post terms are added ([`dual::add_held`]).
+    /// bodies taken) and the step it allows: (the bodies' accelerations, Δt). With `held`
+    /// the held post terms are added ([`dual::add_held`]).
     fn evaluate_at(
         &mut self,
         motion: &dyn BodyMotion,
         t: f64,
         parts: Parts,
+        held: bool,
     ) -> (Vec<[f64; 3]>, f64) {
         self.set_walls(motion, t);
         self.evaluate(parts);
-        if parts == Parts::PairTerms {
+        if held {
             dual::add_held(&self.particles, &mut self.rates);
         }
         self.force_evaluations += 1;
@@ -279,7 +280,7 @@ impl<K: Kernel> Solver<K> {
         // the saved state is stale here: it is overwritten below
         self.prepare(false);
         let t = self.time;
-        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All);
+        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All, false);
         save_state(&mut self.particles);
         let saved = std::mem::take(&mut self.rigid);
         self.rigid = advance_bodies(&saved, &a_n, dt, Stage::Predictor);
@@ -315,7 +316,7 @@ impl<K: Kernel> Solver<K> {
         // the level before the step is needed by a central step only
         self.prepare(central);
         let t = self.time;
-        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All);
+        let (a_n, dt) = self.evaluate_at(motion, t, Parts::All, false);
         self.verlet_advance(motion, t, dt, &a_n, central);
         self.finish_step(t, dt)
     }
@@ -366,23 +367,27 @@ impl<K: Kernel> Solver<K> {
         let mut central = !self.next_is_euler(euler_every);
         // the saved arrays hold the level before the step and the held post terms
         self.prepare(true);
-        compute_parts(
-            &self.kernel,
-            &self.params,
-            &self.particles,
-            &self.cells,
-            &mut self.post,
-            &mut self.work,
-            Parts::PostTerms,
-        );
-        dual::hold(&mut self.particles, &self.post);
+        let held = has_post_terms(&self.params);
+        self.post.dt_limit = f64::INFINITY;
+        if held {
+            compute_parts(
+                &self.kernel,
+                &self.params,
+                &self.particles,
+                &self.cells,
+                &mut self.post,
+                &mut self.work,
+                Parts::PostTerms,
+            );
+            dual::hold(&mut self.particles, &self.post);
+        }
         let t0 = self.time;
         let (mut t, mut span) = (t0, None);
         loop {
             if span.is_some() {
                 self.sort_with(true);
             }
-            let (a_n, dt_ac) = self.evaluate_at(motion, t, Parts::PairTerms);
+            let (a_n, dt_ac) = self.evaluate_at(motion, t, Parts::PairTerms, held);
             let span = *span.get_or_insert_with(|| {
                 let dt_ad = dual::advective_dt(
                     &self.params,

@@ -212,6 +212,11 @@ pub trait PostTerm: Sync {
     fn dt_limit(&self) -> f64 {
         f64::INFINITY
     }
+
+    /// Whether the term adds anything (an absent optional term does not).
+    fn is_active(&self) -> bool {
+        true
+    }
 }
 
 /// An optional post term (chosen at run time: once per evaluation, not per pair).
@@ -231,6 +236,10 @@ impl<T: PostTerm> PostTerm for Option<T> {
 
     fn dt_limit(&self) -> f64 {
         self.as_ref().map_or(f64::INFINITY, T::dt_limit)
+    }
+
+    fn is_active(&self) -> bool {
+        self.as_ref().is_some_and(T::is_active)
     }
 }
 
