@@ -154,22 +154,11 @@ pub enum Parts {
     PostTerms,
 }
 
-/// Evaluates all rates for the current state. `cells` must have been sorted on the current
-/// positions and the particle arrays permuted accordingly.
+/// Evaluates the rates of the scheme's `parts` ([`Parts::All`] for all of them; the
+/// dual-criteria integrator holds the post terms over an advective step,
+/// [`crate::zhang_hu_adams2020`]) for the current state. `cells` must have been sorted on the
+/// current positions and the particle arrays permuted accordingly.
 pub fn compute_rates<K: Kernel>(
-    kernel: &K,
-    params: &Params,
-    particles: &Particles,
-    cells: &CellList,
-    rates: &mut Rates,
-    work: &mut Workspace,
-) {
-    compute_parts(kernel, params, particles, cells, rates, work, Parts::All);
-}
-
-/// [`compute_rates`] for the `parts` of the scheme only (the dual-criteria integrator holds
-/// the post terms over an advective step, [`crate::zhang_hu_adams2020`]).
-pub fn compute_parts<K: Kernel>(
     kernel: &K,
     params: &Params,
     particles: &Particles,

@@ -3,7 +3,7 @@
 //! dual criteria an advective step of Verlet acoustic sub-steps ([`crate::zhang_hu_adams2020`]).
 
 use crate::english2021::{extrapolate_walls, WallExtrapolation};
-use crate::forces::{compute_parts, has_post_terms, Parts, Rates, Workspace};
+use crate::forces::{compute_rates, has_post_terms, Parts, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
 use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
 use crate::params::{Integrator, Params, Shifting, WallModel};
@@ -174,7 +174,7 @@ impl<K: Kernel> Solver<K> {
     /// One force evaluation (the scheme's `parts`) of the current (sorted) state into
     /// `self.rates`.
     fn evaluate(&mut self, parts: Parts) {
-        compute_parts(
+        compute_rates(
             &self.kernel,
             &self.params,
             &self.particles,
@@ -370,7 +370,7 @@ impl<K: Kernel> Solver<K> {
         let held = has_post_terms(&self.params);
         self.post.dt_limit = f64::INFINITY;
         if held {
-            compute_parts(
+            compute_rates(
                 &self.kernel,
                 &self.params,
                 &self.particles,

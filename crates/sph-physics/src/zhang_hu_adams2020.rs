@@ -266,7 +266,7 @@ mod tests {
     /// split moves where the surface tension is computed, not what it adds.
     #[test]
     fn the_pair_terms_and_the_held_post_terms_make_the_whole_evaluation() {
-        use crate::forces::{compute_parts, Parts, Workspace};
+        use crate::forces::{compute_rates, Parts, Workspace};
         use crate::tests::two_phases_over_a_wall;
         use sph_kernels::{Kernel, WendlandC2};
         use sph_neighbours::CellList;
@@ -286,7 +286,7 @@ mod tests {
         let mut work = Workspace::default();
         let mut eval = |parts| {
             let mut r = Rates::default();
-            compute_parts(&kernel, &p, &ps, &cells, &mut r, &mut work, parts);
+            compute_rates(&kernel, &p, &ps, &cells, &mut r, &mut work, parts);
             r
         };
         let (whole, mut pair, post) = (
