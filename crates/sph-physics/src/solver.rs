@@ -423,7 +423,8 @@ impl<K: Kernel> Solver<K> {
 
     /// Whether the next step depends on nothing but the state a checkpoint keeps
     /// ([`crate::StepperState`]): always with the predictor–corrector; with Verlet when the
-    /// next step is an Euler step.
+    /// next step is an Euler step, and with dual criteria when the next advective step's first
+    /// sub-step is.
     pub fn resumable(&self) -> bool {
         match self.params.integrator {
             Integrator::PredictorCorrector => true,
