@@ -25,7 +25,7 @@ impl IntegratorArg {
             IntegratorArg::PredictorCorrector => sph_case::Integrator::PredictorCorrector,
             IntegratorArg::DualCriteria => sph_case::Integrator::DualCriteria {
                 euler_every: sph_case::DEFAULT_EULER_EVERY,
-                advective_cfl: sph_case::schema::DEFAULT_ADVECTIVE_CFL,
+                advective_cfl: sph_case::DEFAULT_ADVECTIVE_CFL,
             },
         }
     }

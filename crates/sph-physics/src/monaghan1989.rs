@@ -63,10 +63,18 @@ impl PairTerm for SignalSpeed {
 
 /// The stable time step for the rates of the current state (s).
 pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::Rates) -> f64 {
-    let h = params.h;
+    let dt_f = force_time_scale(params.h, particles, rates);
+    // The signal-speed condition comes with the rates (`Rates::dt_signal`); the terms' own
+    // limits (laminar viscosity, surface tension) too, from the evaluation.
+    let dt = (params.cfl * dt_f.min(rates.dt_signal)).min(rates.dt_limit);
+    dt.min(params.dt_max)
+}
+
+/// The force criterion's time scale Δt_f = min_i √(h/|f_i|) over the fluid particles
+/// (model.md §2; infinite where no fluid particle feels a force).
+pub(crate) fn force_time_scale(h: f64, particles: &Particles, rates: &crate::forces::Rates) -> f64 {
     // min over particles; min is exact and order-independent, so this is deterministic.
-    // The signal-speed condition comes with the rates (`Rates::dt_signal`).
-    let dt_f = (0..particles.len())
+    (0..particles.len())
         .into_par_iter()
         .with_min_len(1024)
         .map(|i| {
@@ -81,10 +89,7 @@ pub fn time_step(params: &Params, particles: &Particles, rates: &crate::forces::
                 f64::INFINITY
             }
         })
-        .reduce(|| f64::INFINITY, f64::min);
-    // The terms' own limits (laminar viscosity, surface tension), from the evaluation.
-    let dt = (params.cfl * dt_f.min(rates.dt_signal)).min(rates.dt_limit);
-    dt.min(params.dt_max)
+        .reduce(|| f64::INFINITY, f64::min)
 }
 
 /// Saves (x, z, vx, vz, ρ) as the state at the start of the step.

@@ -62,12 +62,11 @@
 //! forces one.
 
 use crate::forces::Rates;
+use crate::monaghan1989::force_time_scale;
 use crate::params::Params;
 use crate::particles::{Kind, Particles};
+use crate::sun2017::max_fluid_speed;
 use rayon::prelude::*;
-
-/// Zhang, Hu & Adams's advective Courant number.
-pub const DEFAULT_ADVECTIVE_CFL: f64 = 0.25;
 
 /// The advective step Δt_ad (s, see the module's doc) from the state at its start: `rates`
 /// the whole rates there (the held post terms added), `post_limit` the post terms' own Δt
@@ -85,25 +84,8 @@ pub(crate) fn advective_dt(
         .iter()
         .map(|p| p.eos.c0)
         .fold(f64::INFINITY, f64::min);
-    let u_ref = 0.1 * c0_min;
-    let shortest = (0..ps.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|i| {
-            if ps.kind[i] != Kind::Fluid {
-                return f64::INFINITY;
-            }
-            let u = ps.vx[i].hypot(ps.vz[i]).max(u_ref);
-            let f = rates.ax[i].hypot(rates.az[i]);
-            let by_speed = h / u;
-            let by_force = if f > 0.0 {
-                (h / f).sqrt()
-            } else {
-                f64::INFINITY
-            };
-            by_speed.min(by_force)
-        })
-        .reduce(|| f64::INFINITY, f64::min);
+    let by_speed = h / max_fluid_speed(ps).max(0.1 * c0_min);
+    let shortest = by_speed.min(force_time_scale(h, ps, rates));
     (advective_cfl * shortest)
         .min(post_limit)
         .min(params.dt_max)

@@ -354,7 +354,6 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         )
     }
 
-    /// One diagnostics sample: every recorder's row, then the observer.
     /// The next time something is written: a diagnostics sample, a VTU frame or the end.
     fn next_output(&self, end: f64) -> f64 {
         let vtu = if self.sched.vtu_dt > 0.0 {
@@ -365,6 +364,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
         self.sched.next_diag.min(vtu).min(end)
     }
 
+    /// One diagnostics sample: every recorder's row, then the observer.
     fn sample(&mut self, observer: &mut (dyn FnMut(&Sample) + Send)) -> Result<()> {
         let s = &self.solver;
         let t = s.time();
@@ -433,8 +433,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
     }
 
     /// The run's `summary.json` after `steps` time steps ([`Stepper::acoustic_steps`]) in
-    /// `wall` seconds; `stopped`: why it
-    /// stopped before its end, if it did.
+    /// `wall` seconds; `stopped`: why it stopped before its end, if it did.
     fn summary(&self, wall: f64, steps: u64, stopped: Option<String>) -> Summary {
         let s = &self.solver;
         let n_total = s.particles().len();
