@@ -5,7 +5,7 @@
 
 use crate::validate::with_sets;
 use anyhow::Result;
-use sph_case::{load_case, Case};
+use sph_case::{load_case, Case, Scheme};
 use sph_cli::integrator::IntegratorArg;
 use sph_sim::output::atomic::write_atomic_string;
 use sph_sim::output::summary::Summary;
@@ -87,39 +87,51 @@ fn row(table: &mut String, line: &str) {
     let _ = writeln!(table, "{line}");
 }
 
-/// The single-phase dam break at each spacing and thread count.
+/// The single-phase dam break at each spacing, scheme, integrator and thread count.
+#[allow(clippy::too_many_arguments)]
 fn single_phase(
     root: &Path,
     dxs: &[f64],
     threads: &[usize],
     integrators: &[IntegratorArg],
+    schemes: &[Scheme],
     end: Option<f64>,
     table: &mut String,
     json: &mut Vec<serde_json::Value>,
 ) -> Result<()> {
     let _ = writeln!(
         table,
-        "| dx (m) | integrator | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) | machine busy, steal |"
+        "| dx (m) | scheme | integrator | threads | fluid | boundary | steps | force evals | wall (s) | wall per simulated s (s) | particle-steps/s | fluid-particle-steps/s | bytes/particle | peak RSS (MiB) | machine busy, steal |"
     );
     let _ = writeln!(
         table,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    for (&dx, &integ) in dxs
-        .iter()
-        .flat_map(|d| integrators.iter().map(move |i| (d, i)))
-    {
+    let runs = dxs.iter().flat_map(|d| {
+        schemes
+            .iter()
+            .flat_map(move |s| integrators.iter().map(move |i| (d, s, i)))
+    });
+    for (&dx, &scheme, &integ) in runs {
         let integ = integ.integrator();
-        let mut sets = vec![format!("fluid.dx={dx}"), integ.set()];
+        let scheme_name = ron::to_string(&scheme)?;
+        let mut sets = vec![
+            format!("fluid.dx={dx}"),
+            integ.set(),
+            format!("scheme={scheme_name}"),
+        ];
         if let Some(e) = end.or_else(|| fine_end(dx)) {
             sets.push(format!("time.end={e}"));
         }
         let case = load(root, "bench-dambreak", &sets)?;
         for &th in threads {
-            let tag = format!("dx{dx}-{}-t{th}", integ.name());
+            let tag = match scheme {
+                Scheme::Paper2018 => format!("dx{dx}-{}-t{th}", integ.name()),
+                _ => format!("dx{dx}-{scheme_name}-{}-t{th}", integ.name()),
+            };
             let (s, load) = bench_run(root, &tag, &case, th)?;
             let line = format!(
-                "| {dx} | {} | {th} | {} | {} | {} | {} | {:.2} | {:.0} | {:.3e} | {:.3e} | {:.0} | {:.0} | {} |",
+                "| {dx} | {scheme_name} | {} | {th} | {} | {} | {} | {} | {:.2} | {:.0} | {:.3e} | {:.3e} | {:.0} | {:.0} | {} |",
                 integ.name(),
                 s.fluid_particles,
                 s.boundary_particles,
@@ -134,7 +146,9 @@ fn single_phase(
                 Load::cell(load)
             );
             row(table, &line);
-            json.push(serde_json::to_value(&s)?);
+            let mut v = serde_json::to_value(&s)?;
+            v["scheme"] = scheme_name.clone().into();
+            json.push(v);
         }
     }
     Ok(())
@@ -242,13 +256,23 @@ pub fn run(
     dxs: &[f64],
     threads: &[usize],
     integrators: &[IntegratorArg],
+    schemes: &[Scheme],
     end: Option<f64>,
     boom_end: f64,
 ) -> Result<bool> {
     let root = crate::validate::root();
     let mut table = String::new();
     let mut json = Vec::new();
-    single_phase(&root, dxs, threads, integrators, end, &mut table, &mut json)?;
+    single_phase(
+        &root,
+        dxs,
+        threads,
+        integrators,
+        schemes,
+        end,
+        &mut table,
+        &mut json,
+    )?;
     two_phase(&root, threads, end, &mut table, &mut json)?;
     if boom_end > 0.0 {
         boom(&root, threads, integrators, boom_end, &mut table, &mut json)?;

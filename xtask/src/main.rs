@@ -100,6 +100,10 @@ enum Command {
         /// Integrators to time.
         #[arg(long, value_enum, value_delimiter = ',', default_values_t = vec![IntegratorArg::PredictorCorrector, IntegratorArg::Verlet])]
         integrators: Vec<IntegratorArg>,
+        /// Schemes of the single-phase column (`Paper2018`, `DeltaPlusSph`), each with every
+        /// integrator: the cost of a scheme per particle-step, side by side.
+        #[arg(long, value_delimiter = ',', value_parser = parse_scheme, default_value = "Paper2018")]
+        schemes: Vec<sph_case::Scheme>,
         /// End time override (s).
         #[arg(long)]
         end: Option<f64>,
@@ -173,9 +177,10 @@ fn main() -> ExitCode {
             dx,
             threads,
             integrators,
+            schemes,
             end,
             boom_end,
-        } => bench::run(&dx, &threads, &integrators, end, boom_end),
+        } => bench::run(&dx, &threads, &integrators, &schemes, end, boom_end),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -13,10 +13,18 @@ use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
 
 /// ρ^H_ji of one phase, for pairs at vertical offset dz = z_i − z_j (m).
 ///
-/// For |x| = |ρ0 g dz / B| ≤ [`SERIES_LIMIT`] (every pair of a case whose c0 follows the
-/// c0 ≥ 10 √(g d) rule: x ≤ γ · 2h / (100 d)) the power is its binomial series to x⁵, whose
-/// truncation error, below x⁶ ≤ 1e-18, is under the rounding of f64, with its coefficients
-/// computed once: a powf per pair cost a third of a step. Larger |x| take powf.
+/// The power is replaced by its binomial series, with its coefficients computed once, where
+/// that is exact to the rounding of f64 (the terms fall as |x|ⁿ/n):
+/// - to x⁵ by Horner's rule for |x| = |ρ0 g dz / B| ≤ [`SHORT_LIMIT`] (truncation below
+///   x⁶ ≤ 10⁻¹⁸), taken for every pair of a case whose pairs all have such an x (the reach of
+///   its kernel given to [`Hydrostatic::new`]; the dam-break column of the benchmark);
+/// - to x^[`SERIES_TERMS`] by Estrin's scheme (pairs of terms, then pairs of pairs in x², x⁴,
+///   x⁸: a chain of five multiply–adds where Horner's rule has twelve) for |x| ≤
+///   [`SERIES_LIMIT`] (truncation below |x|¹²/12 ≤ 2·10⁻¹⁷ of the leading term). A case whose
+///   c0 follows the c0 ≥ 10 √(g d) rule has x ≤ γ · 2h / (100 d): 0.014 for the flume at
+///   h = 2 dx, 0.009 for the Hysing bubble, where a powf per pair had cost a third of a
+///   DeltaPlusSph step;
+/// - powf beyond.
 #[derive(Clone, Copy, Debug)]
 pub struct Hydrostatic {
     rho0: f64,
@@ -24,26 +32,32 @@ pub struct Hydrostatic {
     kx: f64,
     /// 1/γ.
     a: f64,
-    /// The series' coefficients a, (a−1)/2, (a−2)/3, (a−3)/4, (a−4)/5.
+    /// Every pair of the case has |x| ≤ [`SHORT_LIMIT`].
+    short: bool,
+    /// The ratios of the binomial coefficients of (1 + x)^a, c_k = (a − k)/(k + 1), for
+    /// Horner's rule (the first five).
     c: [f64; 5],
+    /// The binomial coefficients d_k = C(a, k + 1) = c_0 c_1 ⋯ c_k, k = 0 … SERIES_TERMS − 1,
+    /// for Estrin's scheme.
+    d: [f64; SERIES_TERMS],
 }
 
 impl Hydrostatic {
     /// For a phase of reference density `rho0`, Tait B `b` and exponent `gamma`, under gravity
-    /// of magnitude `g` (m/s²).
-    pub fn new(rho0: f64, b: f64, gamma: f64, g: f64) -> Self {
+    /// of magnitude `g` (m/s²), for pairs at most `reach` (m) apart (the kernel's support; a
+    /// larger reach only costs speed).
+    pub fn new(rho0: f64, b: f64, gamma: f64, g: f64, reach: f64) -> Self {
         let a = 1.0 / gamma;
+        let kx = rho0 * g / b;
         Hydrostatic {
             rho0,
-            kx: rho0 * g / b,
+            kx,
             a,
-            c: [
-                a,
-                (a - 1.0) / 2.0,
-                (a - 2.0) / 3.0,
-                (a - 3.0) / 4.0,
-                (a - 4.0) / 5.0,
-            ],
+            short: (kx * reach).abs() <= SHORT_LIMIT,
+            c: std::array::from_fn(|k| (a - k as f64) / (k as f64 + 1.0)),
+            d: std::array::from_fn(|k| {
+                (0..=k).fold(1.0, |c, n| c * (a - n as f64) / (n as f64 + 1.0))
+            }),
         }
     }
 
@@ -51,13 +65,20 @@ impl Hydrostatic {
     #[inline(always)]
     pub fn difference(&self, dz: f64) -> f64 {
         let x = self.kx * dz;
-        if x.abs() <= SERIES_LIMIT {
+        if self.short && x.abs() <= SHORT_LIMIT {
             let c = &self.c;
             let t = 1.0 + c[4] * x;
             let t = 1.0 + c[3] * x * t;
             let t = 1.0 + c[2] * x * t;
             let t = 1.0 + c[1] * x * t;
             self.rho0 * (c[0] * x * t)
+        } else if x.abs() <= SERIES_LIMIT {
+            let d = &self.d;
+            let (x2, x4) = (x * x, x * x * x * x);
+            let e: [f64; 6] = std::array::from_fn(|k| d[2 * k] + d[2 * k + 1] * x);
+            let lo = (e[0] + e[1] * x2) + (e[2] + e[3] * x2) * x4;
+            let hi = e[4] + e[5] * x2;
+            self.rho0 * x * (lo + hi * (x4 * x4))
         } else {
             self.rho0 * ((1.0 + x).max(0.0).powf(self.a) - 1.0)
         }
@@ -67,11 +88,19 @@ impl Hydrostatic {
 /// ρ^H_ji for a pair at vertical offset `dz` = z_i − z_j (m), gravity magnitude `g` (m/s²),
 /// with the phase's ρ0, B and γ (see [`Hydrostatic`]).
 pub fn hydrostatic_density_difference(rho0: f64, b: f64, gamma: f64, g: f64, dz: f64) -> f64 {
-    Hydrostatic::new(rho0, b, gamma, g).difference(dz)
+    Hydrostatic::new(rho0, b, gamma, g, dz.abs()).difference(dz)
 }
 
-/// The largest |x| of [`Hydrostatic`]'s series.
-pub const SERIES_LIMIT: f64 = 1e-3;
+/// The largest |x| of [`Hydrostatic`]'s series to x⁵.
+pub const SHORT_LIMIT: f64 = 1e-3;
+
+/// The largest |x| of [`Hydrostatic`]'s series to x^[`SERIES_TERMS`].
+pub const SERIES_LIMIT: f64 = 0.05;
+
+/// The number of terms of [`Hydrostatic`]'s longer series.
+pub const SERIES_TERMS: usize = 12;
+// `Hydrostatic::difference` spells out Estrin's scheme for twelve terms.
+const _: () = assert!(SERIES_TERMS == 12);
 
 /// The Molteni–Colagrossi diffusion with this correction, as a term: for fluid neighbours of
 /// the same phase, adds [`diffusion_term`] of ρ_j − ρ_i − ρ^H_ji to dρ_i/dt.
@@ -86,11 +115,14 @@ impl Fourtakas {
     pub fn new(delta: f64, params: &Params) -> Self {
         let ph = &params.phases;
         let g = -params.gravity.1;
+        // The widest support of the kernels (the quintic spline's 3h): a pair is never
+        // farther apart.
+        let reach = 3.0 * params.h;
         Fourtakas {
             coef: coefficients(delta, params),
             hydrostatic: ph
                 .iter()
-                .map(|p| Hydrostatic::new(p.eos.rho0, p.eos.b, p.eos.gamma, g))
+                .map(|p| Hydrostatic::new(p.eos.rho0, p.eos.b, p.eos.gamma, g, reach))
                 .collect(),
         }
     }
@@ -122,16 +154,27 @@ mod tests {
 
     #[test]
     fn the_series_matches_the_power() {
-        for &x in &[-1e-3, -3e-4, -1e-6, 0.0, 1e-7, 2e-4, 9.9e-4, 1e-3] {
-            let (rho0, b, gamma, g) = (1000.0, 1.0e5, 7.0, 9.81);
-            let dz = x * b / (rho0 * g);
-            let series = hydrostatic_density_difference(rho0, b, gamma, g, dz);
-            let exact = rho0 * ((1.0f64 + x).powf(1.0 / gamma) - 1.0);
-            assert!(
-                (series - exact).abs() <= 1e-15 * rho0,
-                "{x}: {series} {exact}"
-            );
+        // Across the series' range, to a few units in the last place of the difference, for
+        // γ = 7 and a γ near 1. The reference is expm1(a ln1p x), accurate to a few units in
+        // the last place relative: (1 + x).powf(a) − 1 loses the rounding of 1 + x.
+        for gamma in [7.0, 1.4] {
+            for i in -100..=100 {
+                let x = SERIES_LIMIT * f64::from(i) / 100.0;
+                let (rho0, b, g) = (1000.0, 1.0e5, 9.81);
+                let dz = x * b / (rho0 * g);
+                let series = hydrostatic_density_difference(rho0, b, gamma, g, dz);
+                let exact = rho0 * (x.ln_1p() / gamma).exp_m1();
+                assert!(
+                    (series - exact).abs() <= 8.0 * f64::EPSILON * exact.abs(),
+                    "γ {gamma}, x {x}: {series} {exact}"
+                );
+            }
         }
+        // Beyond the range the power itself is taken.
+        let x = 2.0 * SERIES_LIMIT;
+        let dz = x * 1.0e5 / (1000.0 * 9.81);
+        let d = hydrostatic_density_difference(1000.0, 1.0e5, 7.0, 9.81, dz);
+        assert_eq!(d, 1000.0 * ((1.0f64 + x).powf(1.0 / 7.0) - 1.0));
     }
 
     #[test]
