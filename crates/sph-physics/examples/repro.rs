@@ -151,6 +151,7 @@ fn dam_break(ddt: DensityDiffusion, slip: bool, paddle: bool) -> Solver<Wendland
         damping: vec![],
         shifting: sph_physics::Shifting::Off,
         pressure_form: sph_physics::PressureForm::Symmetric,
+        artificial_viscosity_at_walls: true,
         integrator: Default::default(),
         floating: Vec::new(),
     };
@@ -203,6 +204,7 @@ fn two_phase(repulsive: bool) -> Solver<WendlandC2> {
         damping: vec![],
         shifting: sph_physics::Shifting::Off,
         pressure_form: sph_physics::PressureForm::Symmetric,
+        artificial_viscosity_at_walls: true,
         integrator: Default::default(),
         floating: Vec::new(),
     };

@@ -18,13 +18,15 @@ pub fn artificial_viscosity(alpha: f64, h: f64, x: f64, c_mean: f64, inv_rho_mea
 }
 
 /// The artificial viscosity as a term of the bracket of (6): m_j Π_ij for every fluid
-/// neighbour (c̄ the pair mean of the phases' c0) and every wall neighbour not flagged
-/// free-slip (c̄ = c_i).
+/// neighbour (c̄ the pair mean of the phases' c0) and, where
+/// [`Params::artificial_viscosity_at_walls`], every wall neighbour not flagged free-slip
+/// (c̄ = c_i).
 #[derive(Clone, Debug)]
 pub struct ArtificialViscosity {
     alpha: f64,
     h: f64,
     c0: Vec<f64>,
+    at_walls: bool,
 }
 
 impl ArtificialViscosity {
@@ -34,6 +36,7 @@ impl ArtificialViscosity {
             alpha,
             h: params.h,
             c0: params.phases.iter().map(|p| p.eos.c0).collect(),
+            at_walls: params.artificial_viscosity_at_walls,
         }
     }
 }
@@ -59,7 +62,7 @@ impl PairTerm for ArtificialViscosity {
 
     #[inline(always)]
     fn wall_pair(&self, _: &(), h: &Home, p: &Pair, b: &mut Bracket, _: &mut Sums) {
-        if p.q.flags & flags::FREE_SLIP == 0 {
+        if self.at_walls && p.q.flags & flags::FREE_SLIP == 0 {
             b.total +=
                 p.q.mass * artificial_viscosity(self.alpha, self.h, p.xv, h.c0, p.inv_rho_mean);
         }

@@ -159,6 +159,12 @@ pub struct Params {
     /// than the symmetric one read the free-surface flags the shifting sets: with shifting
     /// off, every particle counts as interior.
     pub pressure_form: PressureForm,
+    /// Whether the artificial viscosity acts between fluid and no-slip wall particles (the
+    /// paper's dynamic boundary particles are fluid pairs in every term). Without it the
+    /// artificial viscosity is a fluid–fluid term only, and a wall's tangential condition is
+    /// the laminar viscosity's where the case has one (free slip under the artificial
+    /// viscosity): its wall friction ∝ α c0 u does not shrink with h (docs/validation.md).
+    pub artificial_viscosity_at_walls: bool,
     /// Floating bodies ([`crate::monaghan2003`]): their boundary particles move with the
     /// body the fluid moves; none by default.
     pub floating: Vec<crate::monaghan2003::FloatingBody>,

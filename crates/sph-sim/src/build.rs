@@ -329,6 +329,9 @@ fn params_of(case: &Case, c0: f64, column: &FluidColumn) -> Params {
             Scheme::DeltaPlusSph => Shifting::Sun2017,
         },
         pressure_form: pressure_form(case),
+        // On by default in both schemes: without it the waves keep more height and the dam
+        // break's front runs ahead (docs/validation.md, "The walls' artificial viscosity")
+        artificial_viscosity_at_walls: f.viscosity.at_walls,
         floating: Vec::new(),
     }
 }

@@ -164,6 +164,11 @@ pub struct Viscosity {
     /// α of the artificial viscosity (dimensionless); default 0.01.
     #[serde(default = "default_alpha")]
     pub alpha: f64,
+    /// Whether the artificial viscosity also acts between the fluid and no-slip walls
+    /// (false: a wall's tangential condition is the laminar viscosity's, free slip under the
+    /// artificial viscosity alone); default true.
+    #[serde(default = "default_at_walls")]
+    pub at_walls: bool,
 }
 
 impl Default for Viscosity {
@@ -171,6 +176,7 @@ impl Default for Viscosity {
         Viscosity {
             model: ViscosityModel::Artificial,
             alpha: default_alpha(),
+            at_walls: default_at_walls(),
         }
     }
 }
@@ -231,6 +237,9 @@ fn default_c0_coefficient() -> f64 {
 }
 fn default_alpha() -> f64 {
     0.01
+}
+fn default_at_walls() -> bool {
+    true
 }
 fn default_delta() -> f64 {
     0.1

@@ -44,6 +44,37 @@ fn isolated_pair_forces_are_equal_and_opposite() {
     assert!(pair_imbalance(ps, p) < 1e-14);
 }
 
+/// The horizontal acceleration of a fluid particle sliding at 1 m/s over a row of wall
+/// particles at its rest density (the row symmetric about it, so the pressure pushes it only
+/// up), with the artificial viscosity at the walls or not.
+fn drag_over_a_wall(at_walls: bool, viscosity: ViscosityKind) -> f64 {
+    let mut ps = Particles::default();
+    ps.push(fluid(0.0, 0.6 * DX, (1.0, 0.0), 1000.0, 0));
+    for i in -4..=4 {
+        ps.push(wall(f64::from(i) * DX, -0.4 * DX, 1000.0));
+    }
+    let mut p = params(vec![phase(1000.0, 20.0, 1e-2, 0.0)], viscosity);
+    p.artificial_viscosity_at_walls = at_walls;
+    let mut s = solver(ps, p);
+    s.initial_dt();
+    let i = (0..s.particles.len())
+        .find(|&i| s.particles.kind[i] == Kind::Fluid)
+        .expect("one fluid particle");
+    s.rates().ax[i]
+}
+
+#[test]
+fn the_walls_artificial_viscosity_is_a_friction_that_can_be_left_out() {
+    let av = ViscosityKind::Artificial { alpha: 0.1 };
+    let with = drag_over_a_wall(true, av);
+    let without = drag_over_a_wall(false, av);
+    assert!(with < -1.0, "the wall's artificial viscosity drags: {with}");
+    assert!(without.abs() < 1e-9 * with.abs(), "free slip: {without}");
+    // The laminar viscosity is not this switch's: it drags either way, the same.
+    let lam = drag_over_a_wall(true, ViscosityKind::Laminar);
+    assert!(lam < 0.0 && lam == drag_over_a_wall(false, ViscosityKind::Laminar));
+}
+
 #[test]
 fn isolated_pair_conserves_momentum_over_many_steps() {
     let mut ps = Particles::default();

@@ -42,6 +42,7 @@ pub(crate) fn params(phases: Vec<PhaseParams>, viscosity: ViscosityKind) -> Para
         damping: vec![],
         shifting: crate::Shifting::Off,
         pressure_form: crate::PressureForm::Symmetric,
+        artificial_viscosity_at_walls: true,
         integrator: Default::default(),
         floating: Vec::new(),
     }
