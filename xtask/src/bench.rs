@@ -208,7 +208,8 @@ fn boom(
 }
 
 /// Two-phase: the Hysing bubble (both phases, laminar viscosity, interface term, surface
-/// tension) at dx = 0.01 m, against the single-phase rows at the same thread count.
+/// tension) at dx = 0.01 m, against the single-phase Paper2018 predictor–corrector row at the
+/// same thread count.
 fn two_phase(
     root: &Path,
     threads: &[usize],
@@ -234,6 +235,7 @@ fn two_phase(
         let (s, _) = bench_run(root, &format!("hysing-t{th}"), &hy, th)?;
         let single = json.iter().find(|v| {
             v["threads"].as_u64() == Some(th as u64)
+                && v["scheme"] == "Paper2018"
                 && v["fluid_particles"].as_u64() == Some(20000)
                 && v["force_evaluations"].as_u64() == v["steps"].as_u64().map(|n| 2 * n)
         });

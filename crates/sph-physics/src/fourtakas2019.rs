@@ -10,6 +10,7 @@
 use crate::molteni_colagrossi2009::{coefficients, diffusion_term};
 use crate::params::Params;
 use crate::terms::{Bracket, Home, Pair, PairTerm, Sums};
+use sph_kernels::{Kernel, QuinticSpline};
 
 /// ρ^H_ji of one phase, for pairs at vertical offset dz = z_i − z_j (m).
 ///
@@ -115,9 +116,9 @@ impl Fourtakas {
     pub fn new(delta: f64, params: &Params) -> Self {
         let ph = &params.phases;
         let g = -params.gravity.1;
-        // The widest support of the kernels (the quintic spline's 3h): a pair is never
-        // farther apart.
-        let reach = 3.0 * params.h;
+        // The widest support of the kernels, the quintic spline's: a pair is never farther
+        // apart (a reach larger than the case's kernel has only costs speed).
+        let reach = <QuinticSpline as Kernel>::SUPPORT * params.h;
         Fourtakas {
             coef: coefficients(delta, params),
             hydrostatic: ph
