@@ -7,6 +7,7 @@ mod bound;
 mod dam_break;
 mod floating;
 mod floating_decay;
+mod floating_waves;
 mod hydrostatic;
 mod hysing;
 mod laplace;
@@ -115,6 +116,28 @@ pub const CASES: &[ValidationCase] = &[
         reusable: true,
         coarse_cost_s: 89.0,
         run: floating_decay::run_case,
+    },
+    ValidationCase {
+        name: "floating-waves",
+        file: "floating-waves",
+        description: "Sundsdal et al. (2025) section in regular waves: heave and roll responses",
+        coarsen: 4.0,
+        // run when named: CI runs the moored section below, which covers the same coupling and
+        // waves with the lines as well, and two of them would cost CI over six minutes
+        default: false,
+        reusable: true,
+        coarse_cost_s: 380.0,
+        run: floating_waves::run_case,
+    },
+    ValidationCase {
+        name: "floating-waves-moored",
+        file: "floating-waves-moored",
+        description: "the same section on soft sway springs: heave, roll, sway, spring tension",
+        coarsen: 4.0,
+        default: true,
+        reusable: true,
+        coarse_cost_s: 380.0,
+        run: floating_waves::run_case,
     },
     ValidationCase {
         name: "oil-plume-0.8",

@@ -91,7 +91,7 @@ pub fn wave_stats(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> WaveStats {
 
 /// The complex amplitude Z of the component at ω of η(t) = Re[Z e^{−iωt}] over [t0, t1]
 /// (trapezoidal rule).
-fn fourier(t: &[f64], eta: &[f64], omega: f64, t0: f64, t1: f64) -> (f64, f64) {
+pub(super) fn fourier(t: &[f64], eta: &[f64], omega: f64, t0: f64, t1: f64) -> (f64, f64) {
     let (mut re, mut im, mut span) = (0.0, 0.0, 0.0);
     for i in 1..t.len() {
         if t[i - 1] < t0 || t[i] > t1 || !eta[i].is_finite() || !eta[i - 1].is_finite() {
@@ -136,7 +136,7 @@ pub fn goda_suzuki(
     (ar / ai, 2.0 * ai, 2.0 * ar)
 }
 
-fn first_paddle(case: &Case) -> Result<sph_case::Paddle> {
+pub(super) fn first_paddle(case: &Case) -> Result<sph_case::Paddle> {
     case.geometry
         .paddles
         .first()
@@ -144,7 +144,7 @@ fn first_paddle(case: &Case) -> Result<sph_case::Paddle> {
         .ok_or_else(|| anyhow!("the case has no paddle"))
 }
 
-fn gauge_x(case: &Case, name: &str) -> Result<f64> {
+pub(super) fn gauge_x(case: &Case, name: &str) -> Result<f64> {
     case.output
         .gauges
         .iter()
@@ -153,7 +153,7 @@ fn gauge_x(case: &Case, name: &str) -> Result<f64> {
         .ok_or_else(|| anyhow!("the case has no gauge `{name}`"))
 }
 
-fn column(t: &CsvTable, name: &str) -> Result<Vec<f64>> {
+pub(super) fn column(t: &CsvTable, name: &str) -> Result<Vec<f64>> {
     t.column(name)
         .ok_or_else(|| anyhow!("no column `{name}` in gauges.csv"))
 }
