@@ -71,6 +71,32 @@ fn a_floating_box_is_deterministic_and_restarts_bit_for_bit() {
 }
 
 #[test]
+fn a_floating_box_keeps_its_buoyancy_under_every_pressure_gradient_form() {
+    // released near its draught (at this spacing, 2.5 particles across it, it floats higher
+    // than Archimedes' draught: docs/validation.md), it moves by a centimetre or two, where a
+    // box without buoyancy falls 0.44 m in 0.3 s (the difference form's own bracket, taken as
+    // the body's load, held only the pressure's change across each pair)
+    let dir = Scratch::new("floating-forms");
+    for form in ["Symmetric", "TensileControl", "Difference"] {
+        let sets = [
+            "scheme=DeltaPlusSph".to_string(),
+            format!("fluid.pressure_gradient={form}"),
+            "output.checkpoint_wall_s=0".into(),
+        ];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let report = go(&small_box(0.3, &sets), &dir.join(form), 1, false);
+        let dz = report.bodies.column("box_z").expect("box_z");
+        let lowest = dz.iter().copied().fold(f64::INFINITY, f64::min);
+        let highest = dz.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        eprintln!("{form}: heave between {lowest:.4} and {highest:.4} m");
+        assert!(
+            lowest > -0.05 && highest < 0.05,
+            "{form}: the box's heave from {lowest} to {highest} m is not that of a floating box"
+        );
+    }
+}
+
+#[test]
 fn a_line_holds_a_box_and_reports_its_tension() {
     // an elastic line from the box's bottom to an anchor on the bed, taut at rest (stretched
     // by 0.07 m: 1400 N/m), pulls the box below its free draught

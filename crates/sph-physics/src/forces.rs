@@ -27,7 +27,7 @@
 
 use crate::crespo2007::boundary_continuity;
 use crate::morris2000::Csf;
-use crate::params::Params;
+use crate::params::{Params, PressureForm};
 use crate::particles::{Kind, Particles};
 use crate::scheme::{with_scheme, SchemeUser};
 use crate::terms::{Bracket, Home, Pair, PairTerm, PostTerm, Sums};
@@ -536,7 +536,16 @@ impl<K: Kernel, T: PairTerm> Loop<'_, K, T> {
 
 /// The force (N/m) each boundary particle of a body that `selected` picks receives from the
 /// fluid in the current (sorted) state, as (particle index, [F_x, F_z]) in index order: the
-/// reaction of every fluid–wall pair of the scheme's loop (see [`crate::monaghan2003`]).
+/// reaction of every fluid–wall pair of the scheme's loop (see [`crate::monaghan2003`]),
+/// its pressure gradient always in the symmetric form m_i m_k (P_i + P_k)/(ρ_i ρ_k) ∇W.
+///
+/// The difference form (and the tensile control where it takes the difference) drops the
+/// particle's own pressure from the bracket, which is what makes the fluid's acceleration exact
+/// for a uniform pressure; but the load on a body is the integral of the pressure itself over
+/// its surface, and the reaction of a difference bracket, m_i m_k (P_k − P_i)/(ρ_i ρ_k) ∇W,
+/// holds only the pressure's change across the pair: a body floating in still water would feel
+/// no buoyancy and sink. So under those forms the fluid–body momentum exchange is not exact
+/// (the difference form does not conserve momentum within the fluid either).
 pub fn wall_reactions<K: Kernel>(
     kernel: &K,
     params: &Params,
@@ -544,6 +553,16 @@ pub fn wall_reactions<K: Kernel>(
     cells: &CellList,
     selected: &(dyn Fn(u16) -> bool + Sync),
 ) -> Vec<(usize, [f64; 2])> {
+    let symmetric;
+    let params = if params.pressure_form == PressureForm::Symmetric {
+        params
+    } else {
+        symmetric = Params {
+            pressure_form: PressureForm::Symmetric,
+            ..params.clone()
+        };
+        &symmetric
+    };
     with_scheme(
         params,
         Reactions {

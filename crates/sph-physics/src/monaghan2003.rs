@@ -7,9 +7,11 @@
 //! - **The fluid's load** on a body is the sum over its boundary particles k of the
 //!   reaction of each fluid neighbour i: f_k = −Σ_i m_i a_{i←k}, where a_{i←k} is what the
 //!   pair (i, k) adds to i's acceleration in the scheme's own pair loop (pressure gradient,
-//!   viscosity, tensile control: every term of [`crate::scheme`]). The momentum the fluid
-//!   receives from the body is the body's loss, to rounding. Surface tension (a post term)
-//!   acts between phases only and is not part of the load.
+//!   viscosity: every term of [`crate::scheme`]), its pressure gradient in the symmetric form
+//!   whatever form the fluid takes ([`crate::forces::wall_reactions`]: the reaction of a
+//!   difference bracket would hold no buoyancy). With the symmetric form the momentum the
+//!   fluid receives from the body is the body's loss, to rounding. Surface tension (a post
+//!   term) acts between phases only and is not part of the load.
 //! - **Pressures are gauge pressures**: each phase's background pressure P_b is taken off
 //!   both particles of the pair. The model's empty space above the free surface stands at
 //!   P_b, as the atmosphere does, so a body that is partly dry is not pushed up by P_b.
