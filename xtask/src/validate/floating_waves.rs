@@ -24,11 +24,11 @@
 //!
 //! Both responses are compared with the experiment at the case's period and height.
 
-use super::waves::{column, first_paddle, fourier, gauge_x, goda_suzuki};
+use super::waves::{column, fourier, gauge_x, goda_suzuki, regular_paddle, RegularWave};
 use super::{Bound, ByResolution, Ctx, Outcome, Plot};
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use sph_boundaries::wavemaker::LinearWave;
-use sph_case::{BodyMotionSpec, Motion};
+use sph_case::BodyMotionSpec;
 use sph_cli::plot::{Series, Style};
 use std::f64::consts::PI;
 
@@ -136,17 +136,14 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         ("sundsdal2025_rao_sway_fixed.csv", 6)
     };
     let name = &body.name;
-    let paddle = first_paddle(case)?;
-    let Motion::Regular {
-        height,
-        period,
-        ramp_periods,
-        ..
-    } = paddle.motion
-    else {
-        bail!("the paddle must be Regular");
-    };
-    let height = height.ok_or_else(|| anyhow!("the paddle must give a height"))?;
+    let (
+        paddle,
+        RegularWave {
+            height,
+            period,
+            ramp_periods,
+        },
+    ) = regular_paddle(case, "section's flume")?;
     let rows = ctx.read_reference(table)?;
     let Some(exp) = measured_at(&rows, period, height) else {
         bail!(

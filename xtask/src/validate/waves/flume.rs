@@ -26,17 +26,14 @@ struct Flume {
 impl Flume {
     fn new(ctx: &Ctx) -> Result<Self> {
         let case = ctx.case.clone();
-        let paddle = first_paddle(&case)?;
-        let Motion::Regular {
-            height,
-            period,
-            ramp_periods,
-            ..
-        } = paddle.motion
-        else {
-            return Err(anyhow!("the flume's paddle must be Regular"));
-        };
-        let height = height.ok_or_else(|| anyhow!("the flume's paddle must give a height"))?;
+        let (
+            paddle,
+            RegularWave {
+                height,
+                period,
+                ramp_periods,
+            },
+        ) = regular_paddle(&case, "flume")?;
         let depth = case.paddle_depth(&paddle);
         let w = LinearWave::new(period, depth, case.gravity_magnitude());
         let xp = paddle.x;

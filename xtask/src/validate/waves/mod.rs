@@ -144,6 +144,38 @@ pub(super) fn first_paddle(case: &Case) -> Result<sph_case::Paddle> {
         .ok_or_else(|| anyhow!("the case has no paddle"))
 }
 
+/// A regular wave paddle's wave: its height (m), period (s) and ramp (periods).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RegularWave {
+    pub height: f64,
+    pub period: f64,
+    pub ramp_periods: f64,
+}
+
+/// The case's first paddle and its regular wave (`what` names the case's kind in the error
+/// when the paddle is not `Regular` with a height).
+pub(super) fn regular_paddle(case: &Case, what: &str) -> Result<(sph_case::Paddle, RegularWave)> {
+    let paddle = first_paddle(case)?;
+    let Motion::Regular {
+        height,
+        period,
+        ramp_periods,
+        ..
+    } = paddle.motion
+    else {
+        return Err(anyhow!("the {what}'s paddle must be Regular"));
+    };
+    let height = height.ok_or_else(|| anyhow!("the {what}'s paddle must give a height"))?;
+    Ok((
+        paddle,
+        RegularWave {
+            height,
+            period,
+            ramp_periods,
+        },
+    ))
+}
+
 pub(super) fn gauge_x(case: &Case, name: &str) -> Result<f64> {
     case.output
         .gauges
