@@ -26,10 +26,11 @@
 
 use super::waves::{column, fourier, gauge_x, goda_suzuki, regular_paddle, RegularWave};
 use super::{Bound, ByResolution, Ctx, Outcome, Plot};
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use sph_boundaries::wavemaker::LinearWave;
-use sph_case::BodyMotionSpec;
+use sph_case::{BodyMotionSpec, Floating};
 use sph_cli::plot::{Series, Style};
+use sph_sim::RunReport;
 use std::f64::consts::PI;
 
 /// Whole wave periods in the measuring window.
@@ -121,72 +122,188 @@ struct Windows {
     lead: f64,
 }
 
-/// Runs `floating-waves` (the case of `ctx`) and returns its outcome.
-pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
-    let case = &ctx.case;
-    let Some(body) = case.geometry.bodies.first() else {
-        bail!("the case has no body in geometry.bodies");
-    };
-    let BodyMotionSpec::Floating(floating) = &body.motion else {
-        bail!("body {} is not floating", body.name);
-    };
-    let (table, series) = if floating.surge {
-        ("sundsdal2025_rao_free.csv", 3)
-    } else {
-        ("sundsdal2025_rao_sway_fixed.csv", 6)
-    };
-    let name = &body.name;
-    let (
-        paddle,
-        RegularWave {
+/// What the case sets up: its section, the experiment's row it is compared with, its wave and
+/// gauges, and the measuring windows.
+struct Section<'a> {
+    /// The body's name (the prefix of its columns in `bodies.csv`).
+    name: &'a str,
+    floating: &'a Floating,
+    /// The experiment's series (3: free in sway, 6: restrained).
+    series: u32,
+    exp: Measured,
+    /// Gravity (m/s²) and the still depth at the paddle (m).
+    g: f64,
+    depth: f64,
+    /// The paddle's nominal height (m) and period (s).
+    height: f64,
+    period: f64,
+    omega: f64,
+    wave: LinearWave,
+    /// The gauges' places (m).
+    x_far: f64,
+    x_near: f64,
+    x_behind: f64,
+    win: Windows,
+}
+
+impl<'a> Section<'a> {
+    /// Reads the section, the series its freedom picks, the experiment's row at the paddle's
+    /// wave, and the windows from the case.
+    fn of(ctx: &'a Ctx) -> Result<Self> {
+        let case = &ctx.case;
+        let Some(body) = case.geometry.bodies.first() else {
+            bail!("the case has no body in geometry.bodies");
+        };
+        let BodyMotionSpec::Floating(floating) = &body.motion else {
+            bail!("body {} is not floating", body.name);
+        };
+        let (table, series) = if floating.surge {
+            ("sundsdal2025_rao_free.csv", 3)
+        } else {
+            ("sundsdal2025_rao_sway_fixed.csv", 6)
+        };
+        let (
+            paddle,
+            RegularWave {
+                height,
+                period,
+                ramp_periods,
+            },
+        ) = regular_paddle(case, "section's flume")?;
+        let rows = ctx.read_reference(table)?;
+        let Some(exp) = measured_at(&rows, period, height) else {
+            bail!(
+                "{table} has no row at T = {period} s, H = {height} m: the case's paddle must \
+                 make one of the experiment's waves (series {series})"
+            );
+        };
+        let g = case.gravity_magnitude();
+        let depth = case.paddle_depth(&paddle);
+        let wave = LinearWave::new(period, depth, g);
+        let (xb, _) = case.body_outline(body).centroid();
+        let x_near = gauge_x(case, "near")?;
+        let travel = (xb - paddle.x) / wave.group_velocity;
+        let start = (ramp_periods + SETTLE_PERIODS) * period + travel;
+        Ok(Self {
+            name: &body.name,
+            floating,
+            series,
+            exp,
+            g,
+            depth,
             height,
             period,
-            ramp_periods,
-        },
-    ) = regular_paddle(case, "section's flume")?;
-    let rows = ctx.read_reference(table)?;
-    let Some(exp) = measured_at(&rows, period, height) else {
-        bail!(
-            "{table} has no row at T = {period} s, H = {height} m: the case's paddle must make \
-             one of the experiment's waves (series {series})"
-        );
-    };
-    let g = case.gravity_magnitude();
-    let depth = case.paddle_depth(&paddle);
-    let w = LinearWave::new(period, depth, g);
-    let omega = 2.0 * PI / period;
-    let (xb, _) = case.body_outline(body).centroid();
-    let (x_far, x_near) = (gauge_x(case, "far")?, gauge_x(case, "near")?);
-    let x_behind = gauge_x(case, "behind")?;
-    let travel = (xb - paddle.x) / w.group_velocity;
-    let start = (ramp_periods + SETTLE_PERIODS) * period + travel;
-    let win = Windows {
-        start,
-        end: start + PERIODS * period,
-        rereflected: 3.0 * travel,
-        lead: (xb - x_near) / w.group_velocity,
-    };
+            omega: 2.0 * PI / period,
+            wave,
+            x_far: gauge_x(case, "far")?,
+            x_near,
+            x_behind: gauge_x(case, "behind")?,
+            win: Windows {
+                start,
+                end: start + PERIODS * period,
+                rereflected: 3.0 * travel,
+                lead: (xb - x_near) / wave.group_velocity,
+            },
+        })
+    }
 
-    let report = ctx.run_or_reuse(case)?;
-    let end = report.summary.simulated_time_s;
-    let col = |c: &str| {
-        report
-            .bodies
-            .column(c)
-            .with_context(|| format!("column {c} missing from bodies.csv"))
-    };
-    let t = col("t")?;
-    let heave = col(&format!("{name}_z"))?;
-    let roll = col(&format!("{name}_angle_deg"))?;
-    let tg = column(&report.gauges, "t")?;
-    let eta_far = column(&report.gauges, "far_eta")?;
-    let eta_near = column(&report.gauges, "near_eta")?;
-    let eta_behind = column(&report.gauges, "behind_eta")?;
+    /// The first harmonic of `v(t)` at the wave's frequency over the section's window.
+    fn amplitude(&self, t: &[f64], v: &[f64]) -> f64 {
+        amplitude(t, v, self.omega, self.win.start, self.win.end)
+    }
+}
 
+/// The run's records the measurement reads.
+struct Records {
+    /// The bodies' times (s), the section's heave (m), roll (°) and sway (m).
+    t: Vec<f64>,
+    heave: Vec<f64>,
+    roll: Vec<f64>,
+    sway: Vec<f64>,
+    /// The gauges' times (s) and surface elevations (m).
+    tg: Vec<f64>,
+    eta_far: Vec<f64>,
+    eta_near: Vec<f64>,
+    eta_behind: Vec<f64>,
+}
+
+impl Records {
+    fn of(report: &RunReport, name: &str) -> Result<Self> {
+        let body = |c: &str| bodies_column(report, &format!("{name}_{c}"));
+        Ok(Self {
+            t: bodies_column(report, "t")?,
+            heave: body("z")?,
+            roll: body("angle_deg")?,
+            sway: body("x")?,
+            tg: column(&report.gauges, "t")?,
+            eta_far: column(&report.gauges, "far_eta")?,
+            eta_near: column(&report.gauges, "near_eta")?,
+            eta_behind: column(&report.gauges, "behind_eta")?,
+        })
+    }
+}
+
+/// The column `name` of the run's `bodies.csv`.
+fn bodies_column(report: &RunReport, name: &str) -> Result<Vec<f64>> {
+    report
+        .bodies
+        .column(name)
+        .ok_or_else(|| anyhow!("no column `{name}` in bodies.csv"))
+}
+
+/// Runs `floating-waves` (the case of `ctx`) and returns its outcome.
+pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
+    let s = Section::of(ctx)?;
+    let report = ctx.run_or_reuse(&ctx.case)?;
+    let r = Records::of(&report, s.name)?;
     let mut out = Outcome::new(report.summary.clone());
-    // the incident wave, split from the section's reflection
+    let zeta = incident_wave(&mut out, &s, &r);
+    responses(&mut out, ctx, &s, &r, zeta);
+    moorings(&mut out, &s, &r, &report)?;
+    let win = s.win;
+    let end = report.summary.simulated_time_s;
+    out.check(
+        format!(
+            "window t ∈ [{:.2}, {:.2}] s ({PERIODS} periods) within the run (to {end:.2} s) and \
+             before the wave reflected by the section and then by the paddle returns ({:.2} s)",
+            win.start, win.end, win.rereflected
+        ),
+        win.end <= end + TIME_SLACK && win.end <= win.rereflected + TIME_SLACK,
+    );
+    out.notes.push(format!(
+        "Linear theory at d = {} m, T = {} s: k = {:.4} 1/m, L = {:.3} m, c_g = {:.4} m/s; the \
+         roll response uses the deep-water k = ω²/g = {:.4} 1/m, as the experiment's table \
+         does. The experiment's camera and accelerometer amplitudes differ by +6 to +28 % in \
+         heave (cases/reference/sundsdal2025_rao_sway_fixed.csv): its heave response is \
+         uncertain by about that much.",
+        s.depth,
+        s.period,
+        s.wave.k,
+        s.wave.length,
+        s.wave.group_velocity,
+        s.omega * s.omega / s.g
+    ));
+    plots(&mut out, ctx, &s, &r)?;
+    Ok(out)
+}
+
+/// The incident wave in front of the section, split from the section's reflection (Goda &
+/// Suzuki), and the wave behind it: reports the incident amplitude and the reflection and
+/// transmission coefficients, and returns the incident amplitude ζa (m).
+fn incident_wave(out: &mut Outcome, s: &Section, r: &Records) -> f64 {
+    let (x_far, x_near, win) = (s.x_far, s.x_near, s.win);
     let (g0, g1) = (win.start - win.lead, win.end - win.lead);
-    let (k_r, h_inc, _) = goda_suzuki(&tg, &eta_far, &eta_near, x_far, x_near, w.k, omega, g0, g1);
+    let (k_r, h_inc, _) = goda_suzuki(
+        &r.tg,
+        &r.eta_far,
+        &r.eta_near,
+        x_far,
+        x_near,
+        s.wave.k,
+        s.omega,
+        g0,
+        g1,
+    );
     let zeta = 0.5 * h_inc;
     out.metric(
         "incident_amplitude",
@@ -196,11 +313,11 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         &format!(
             "reported: Goda & Suzuki at x = {x_far} and {x_near} m (the paddle's H/2 = {} mm; \
              the experiment's ζa = {} mm)",
-            500.0 * height,
-            1000.0 * exp.zeta
+            500.0 * s.height,
+            1000.0 * s.exp.zeta
         ),
     )
-    .against(500.0 * height);
+    .against(500.0 * s.height);
     out.metric(
         "reflection_coefficient",
         k_r,
@@ -210,22 +327,25 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     );
     // over the section's window: the wave then at `behind` left the section a little earlier,
     // already in the steady state (the window opens periods after it could be)
-    let a_behind = amplitude(&tg, &eta_behind, omega, win.start, win.end);
     out.metric(
         "transmission_coefficient",
-        a_behind / zeta,
+        s.amplitude(&r.tg, &r.eta_behind) / zeta,
         "",
         2,
-        &format!("reported: the first harmonic at x = {x_behind} m over the incident amplitude"),
+        &format!(
+            "reported: the first harmonic at x = {} m over the incident amplitude",
+            s.x_behind
+        ),
     );
+    zeta
+}
 
-    let a_heave = amplitude(&t, &heave, omega, win.start, win.end);
-    let a_roll = amplitude(&t, &roll, omega, win.start, win.end).to_radians();
-    let k0 = omega * omega / g;
-    let responses = [
-        ("heave", a_heave / zeta, exp.heave, &HEAVE, "ζ3/ζa"),
-        ("roll", a_roll / (k0 * zeta), exp.roll, &ROLL, "ξ5/(k ζa)"),
-    ];
+/// The heave and roll amplitudes, their growth over the window, and their responses to the
+/// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks.
+fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Records, zeta: f64) {
+    let a_heave = s.amplitude(&r.t, &r.heave);
+    let a_roll = s.amplitude(&r.t, &r.roll).to_radians();
+    let k0 = s.omega * s.omega / s.g;
     out.metric(
         "heave_amplitude",
         1000.0 * a_heave,
@@ -241,10 +361,11 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         "reported: first harmonic",
     );
     // how steady the motions are: the last half of the window against the first
+    let win = s.win;
     let mid = 0.5 * (win.start + win.end);
-    for (what, v) in [("heave", &heave), ("roll", &roll)] {
-        let first = amplitude(&t, v, omega, win.start, mid);
-        let last = amplitude(&t, v, omega, mid, win.end);
+    for (what, v) in [("heave", &r.heave), ("roll", &r.roll)] {
+        let first = amplitude(&r.t, v, s.omega, win.start, mid);
+        let last = amplitude(&r.t, v, s.omega, mid, win.end);
         out.metric(
             &format!("{what}_growth"),
             100.0 * (last / first - 1.0),
@@ -253,7 +374,11 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             "reported: the amplitude over the window's second half against its first (0 when steady)",
         );
     }
-    for (what, value, reference, bound, def) in responses {
+    let (exp, series) = (s.exp, s.series);
+    for (what, value, reference, bound, def) in [
+        ("heave", a_heave / zeta, exp.heave, &HEAVE, "ζ3/ζa"),
+        ("roll", a_roll / (k0 * zeta), exp.roll, &ROLL, "ξ5/(k ζa)"),
+    ] {
         let err = 100.0 * (value / reference - 1.0);
         out.metric(
             &format!("{what}_response"),
@@ -285,54 +410,45 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             b.check(err),
         );
     }
-    let sway = col(&format!("{name}_x"))?;
-    if floating.surge {
+}
+
+/// The sway amplitude (when the surge is free) and each line's tension amplitude.
+fn moorings(out: &mut Outcome, s: &Section, r: &Records, report: &RunReport) -> Result<()> {
+    if s.floating.surge {
         out.metric(
             "sway_amplitude",
-            1000.0 * amplitude(&t, &sway, omega, win.start, win.end),
+            1000.0 * s.amplitude(&r.t, &r.sway),
             "mm",
             2,
             "reported: first harmonic (not tabulated by the experiment)",
         );
     }
-    for i in 0..floating.lines.len() {
-        let tension = col(&format!("{name}_line{i}_tension"))?;
+    for i in 0..s.floating.lines.len() {
+        let tension = bodies_column(report, &format!("{}_line{i}_tension", s.name))?;
         out.metric(
             &format!("line{i}_tension_amplitude"),
-            amplitude(&t, &tension, omega, win.start, win.end),
+            s.amplitude(&r.t, &tension),
             "N/m",
             2,
             "reported: first harmonic",
         );
     }
-    out.check(
-        format!(
-            "window t ∈ [{:.2}, {:.2}] s ({PERIODS} periods) within the run (to {end:.2} s) and \
-             before the wave reflected by the section and then by the paddle returns ({:.2} s)",
-            win.start, win.end, win.rereflected
-        ),
-        win.end <= end + TIME_SLACK && win.end <= win.rereflected + TIME_SLACK,
-    );
-    out.notes.push(format!(
-        "Linear theory at d = {depth} m, T = {period} s: k = {:.4} 1/m, L = {:.3} m, c_g = {:.4} \
-         m/s; the roll response uses the deep-water k = ω²/g = {k0:.4} 1/m, as the experiment's \
-         table does. The experiment's camera and accelerometer amplitudes differ by +6 to +28 % \
-         in heave (cases/reference/sundsdal2025_rao_sway_fixed.csv): its heave response is \
-         uncertain by about that much.",
-        w.k, w.length, w.group_velocity
-    ));
+    Ok(())
+}
 
+/// The motions and the gauges, against time.
+fn plots(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Records) -> Result<()> {
     let line = |label: &str, tt: &[f64], v: &[f64], scale: f64| Series {
         label: label.into(),
         points: tt.iter().zip(v).map(|(&t, &v)| (t, scale * v)).collect(),
         style: Style::Line,
     };
     let mut motions = vec![
-        line("heave (mm)", &t, &heave, 1000.0),
-        line("roll (°)", &t, &roll, 1.0),
+        line("heave (mm)", &r.t, &r.heave, 1000.0),
+        line("roll (°)", &r.t, &r.roll, 1.0),
     ];
-    if floating.surge {
-        motions.push(line("sway (mm)", &t, &sway, 1000.0));
+    if s.floating.surge {
+        motions.push(line("sway (mm)", &r.t, &r.sway, 1000.0));
     }
     out.plot(
         ctx,
@@ -340,7 +456,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             file: "motions.png",
             caption: &format!(
                 "Motions of the section; the window is t ∈ [{:.2}, {:.2}] s",
-                win.start, win.end
+                s.win.start, s.win.end
             ),
             title: "Section in regular waves: motions",
             x: "t (s)",
@@ -358,12 +474,11 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
             y: "η (mm)",
         },
         &[
-            line("far", &tg, &eta_far, 1000.0),
-            line("near", &tg, &eta_near, 1000.0),
-            line("behind", &tg, &eta_behind, 1000.0),
+            line("far", &r.tg, &r.eta_far, 1000.0),
+            line("near", &r.tg, &r.eta_near, 1000.0),
+            line("behind", &r.tg, &r.eta_behind, 1000.0),
         ],
-    )?;
-    Ok(out)
+    )
 }
 
 #[cfg(test)]
