@@ -29,7 +29,7 @@ use crate::crespo2007::boundary_continuity;
 use crate::morris2000::Csf;
 use crate::params::{Params, PressureForm};
 use crate::particles::{Kind, Particles};
-use crate::scheme::{with_scheme, SchemeUser};
+use crate::scheme::{with_pressure_form, with_scheme, SchemeUser};
 use crate::terms::{Bracket, Home, Pair, PairTerm, PostTerm, Sums};
 use rayon::prelude::*;
 use sph_kernels::Kernel;
@@ -553,18 +553,9 @@ pub fn wall_reactions<K: Kernel>(
     cells: &CellList,
     selected: &(dyn Fn(u16) -> bool + Sync),
 ) -> Vec<(usize, [f64; 2])> {
-    let symmetric;
-    let params = if params.pressure_form == PressureForm::Symmetric {
-        params
-    } else {
-        symmetric = Params {
-            pressure_form: PressureForm::Symmetric,
-            ..params.clone()
-        };
-        &symmetric
-    };
-    with_scheme(
+    with_pressure_form(
         params,
+        PressureForm::Symmetric,
         Reactions {
             kernel,
             params,
@@ -575,7 +566,7 @@ pub fn wall_reactions<K: Kernel>(
     )
 }
 
-/// [`wall_reactions`], run with the scheme [`with_scheme`] picks.
+/// [`wall_reactions`], run with the scheme [`with_pressure_form`] picks.
 struct Reactions<'a, K> {
     kernel: &'a K,
     params: &'a Params,

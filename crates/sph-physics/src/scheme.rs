@@ -24,7 +24,7 @@ use crate::monaghan1992::ArtificialViscosity;
 use crate::monaghan2005::LaminarViscosity;
 use crate::monaghan_kos1999::RepulsiveWalls;
 use crate::morris2000::MorrisSurfaceTension;
-use crate::params::{DensityDiffusion, Params, ViscosityKind, WallModel};
+use crate::params::{DensityDiffusion, Params, PressureForm, ViscosityKind, WallModel};
 use crate::terms::{PairTerm, PostTerm};
 
 /// Something run with a case's scheme (the force evaluation; a test; a future backend).
@@ -37,10 +37,18 @@ pub trait SchemeUser {
 
 /// Assembles the scheme of `params` and runs `user` with it.
 pub fn with_scheme<U: SchemeUser>(params: &Params, user: U) -> U::Output {
-    let pressure = PressureGradient {
-        form: params.pressure_form,
-    };
-    viscosity(params, user, pressure)
+    with_pressure_form(params, params.pressure_form, user)
+}
+
+/// [`with_scheme`] with the pressure gradient in `form` instead of the scheme's own (every
+/// other term as `params` chooses): the bodies' load takes the symmetric form under any scheme
+/// ([`crate::forces::wall_reactions`]).
+pub fn with_pressure_form<U: SchemeUser>(
+    params: &Params,
+    form: PressureForm,
+    user: U,
+) -> U::Output {
+    viscosity(params, user, PressureGradient { form })
 }
 
 /// Adds the viscosity to the base terms with the pressure gradient `pressure`.
