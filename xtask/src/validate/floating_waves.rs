@@ -127,8 +127,10 @@ struct Windows {
 struct Section<'a> {
     /// The body's name (the prefix of its columns in `bodies.csv`).
     name: &'a str,
-    floating: &'a Floating,
-    /// The experiment's series (3: free in sway, 6: restrained).
+    /// Its freedoms and lines; `None` for a section held still (`motion: Fixed`, set to
+    /// measure the waves a rigid section reflects and transmits: no responses then).
+    floating: Option<&'a Floating>,
+    /// The experiment's series (3: free in sway, 6: restrained or held).
     series: u32,
     exp: Measured,
     /// Gravity (m/s²) and the still depth at the paddle (m).
@@ -154,10 +156,16 @@ impl<'a> Section<'a> {
         let Some(body) = case.geometry.bodies.first() else {
             bail!("the case has no body in geometry.bodies");
         };
-        let BodyMotionSpec::Floating(floating) = &body.motion else {
-            bail!("body {} is not floating", body.name);
+        let floating = match &body.motion {
+            BodyMotionSpec::Floating(f) => Some(f),
+            BodyMotionSpec::Fixed => None,
+            _ => bail!(
+                "body {} is neither floating nor fixed: the section's responses need it free, \
+                 its reflection alone needs it held",
+                body.name
+            ),
         };
-        let (table, series) = if floating.surge {
+        let (table, series) = if floating.is_some_and(|f| f.surge) {
             ("sundsdal2025_rao_free.csv", 3)
         } else {
             ("sundsdal2025_rao_sway_fixed.csv", 6)
@@ -213,13 +221,29 @@ impl<'a> Section<'a> {
     }
 }
 
-/// The run's records the measurement reads.
-struct Records {
+/// The section's motions in a run.
+struct Motions {
     /// The bodies' times (s), the section's heave (m), roll (°) and sway (m).
     t: Vec<f64>,
     heave: Vec<f64>,
     roll: Vec<f64>,
     sway: Vec<f64>,
+}
+
+impl Motions {
+    fn of(report: &RunReport, name: &str) -> Result<Self> {
+        let body = |c: &str| bodies_column(report, &format!("{name}_{c}"));
+        Ok(Self {
+            t: bodies_column(report, "t")?,
+            heave: body("z")?,
+            roll: body("angle_deg")?,
+            sway: body("x")?,
+        })
+    }
+}
+
+/// The run's gauges the measurement reads.
+struct Records {
     /// The gauges' times (s) and surface elevations (m).
     tg: Vec<f64>,
     eta_far: Vec<f64>,
@@ -228,13 +252,8 @@ struct Records {
 }
 
 impl Records {
-    fn of(report: &RunReport, name: &str) -> Result<Self> {
-        let body = |c: &str| bodies_column(report, &format!("{name}_{c}"));
+    fn of(report: &RunReport) -> Result<Self> {
         Ok(Self {
-            t: bodies_column(report, "t")?,
-            heave: body("z")?,
-            roll: body("angle_deg")?,
-            sway: body("x")?,
             tg: column(&report.gauges, "t")?,
             eta_far: column(&report.gauges, "far_eta")?,
             eta_near: column(&report.gauges, "near_eta")?,
@@ -255,11 +274,25 @@ fn bodies_column(report: &RunReport, name: &str) -> Result<Vec<f64>> {
 pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let s = Section::of(ctx)?;
     let report = ctx.run_or_reuse(&ctx.case)?;
-    let r = Records::of(&report, s.name)?;
+    let r = Records::of(&report)?;
     let mut out = Outcome::new(report.summary.clone());
     let zeta = incident_wave(&mut out, &s, &r);
-    responses(&mut out, ctx, &s, &r, zeta);
-    moorings(&mut out, &s, &r, &report)?;
+    let motions = match s.floating {
+        Some(floating) => {
+            let m = Motions::of(&report, s.name)?;
+            responses(&mut out, ctx, &s, &m, zeta);
+            moorings(&mut out, &s, floating, &m, &report)?;
+            Some(m)
+        }
+        None => {
+            out.notes.push(format!(
+                "The section {} is held (motion Fixed): only the waves it reflects and \
+                 transmits are measured, and none of the experiment's responses.",
+                s.name
+            ));
+            None
+        }
+    };
     let win = s.win;
     let end = report.summary.simulated_time_s;
     out.check(
@@ -283,7 +316,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
         s.wave.group_velocity,
         s.omega * s.omega / s.g
     ));
-    plots(&mut out, ctx, &s, &r)?;
+    plots(&mut out, ctx, &s, &r, motions.as_ref())?;
     Ok(out)
 }
 
@@ -327,9 +360,10 @@ fn incident_wave(out: &mut Outcome, s: &Section, r: &Records) -> f64 {
     );
     // over the section's window: the wave then at `behind` left the section a little earlier,
     // already in the steady state (the window opens periods after it could be)
+    let k_t = s.amplitude(&r.tg, &r.eta_behind) / zeta;
     out.metric(
         "transmission_coefficient",
-        s.amplitude(&r.tg, &r.eta_behind) / zeta,
+        k_t,
         "",
         2,
         &format!(
@@ -337,12 +371,20 @@ fn incident_wave(out: &mut Outcome, s: &Section, r: &Records) -> f64 {
             s.x_behind
         ),
     );
+    out.metric(
+        "energy_balance",
+        k_r * k_r + k_t * k_t,
+        "",
+        2,
+        "reported: K_r² + K_t², the share of the incident wave's energy flux reflected or \
+         transmitted (1 where nothing is lost at the section or on the way to the gauges)",
+    );
     zeta
 }
 
 /// The heave and roll amplitudes, their growth over the window, and their responses to the
 /// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks.
-fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Records, zeta: f64) {
+fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Motions, zeta: f64) {
     let a_heave = s.amplitude(&r.t, &r.heave);
     let a_roll = s.amplitude(&r.t, &r.roll).to_radians();
     let k0 = s.omega * s.omega / s.g;
@@ -413,8 +455,14 @@ fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Records, zeta: f64) 
 }
 
 /// The sway amplitude (when the surge is free) and each line's tension amplitude.
-fn moorings(out: &mut Outcome, s: &Section, r: &Records, report: &RunReport) -> Result<()> {
-    if s.floating.surge {
+fn moorings(
+    out: &mut Outcome,
+    s: &Section,
+    floating: &Floating,
+    r: &Motions,
+    report: &RunReport,
+) -> Result<()> {
+    if floating.surge {
         out.metric(
             "sway_amplitude",
             1000.0 * s.amplitude(&r.t, &r.sway),
@@ -423,7 +471,7 @@ fn moorings(out: &mut Outcome, s: &Section, r: &Records, report: &RunReport) -> 
             "reported: first harmonic (not tabulated by the experiment)",
         );
     }
-    for i in 0..s.floating.lines.len() {
+    for i in 0..floating.lines.len() {
         let tension = bodies_column(report, &format!("{}_line{i}_tension", s.name))?;
         out.metric(
             &format!("line{i}_tension_amplitude"),
@@ -437,33 +485,41 @@ fn moorings(out: &mut Outcome, s: &Section, r: &Records, report: &RunReport) -> 
 }
 
 /// The motions and the gauges, against time.
-fn plots(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Records) -> Result<()> {
+fn plots(
+    out: &mut Outcome,
+    ctx: &Ctx,
+    s: &Section,
+    r: &Records,
+    motions: Option<&Motions>,
+) -> Result<()> {
     let line = |label: &str, tt: &[f64], v: &[f64], scale: f64| Series {
         label: label.into(),
         points: tt.iter().zip(v).map(|(&t, &v)| (t, scale * v)).collect(),
         style: Style::Line,
     };
-    let mut motions = vec![
-        line("heave (mm)", &r.t, &r.heave, 1000.0),
-        line("roll (°)", &r.t, &r.roll, 1.0),
-    ];
-    if s.floating.surge {
-        motions.push(line("sway (mm)", &r.t, &r.sway, 1000.0));
+    if let (Some(m), Some(floating)) = (motions, s.floating) {
+        let mut series = vec![
+            line("heave (mm)", &m.t, &m.heave, 1000.0),
+            line("roll (°)", &m.t, &m.roll, 1.0),
+        ];
+        if floating.surge {
+            series.push(line("sway (mm)", &m.t, &m.sway, 1000.0));
+        }
+        out.plot(
+            ctx,
+            Plot {
+                file: "motions.png",
+                caption: &format!(
+                    "Motions of the section; the window is t ∈ [{:.2}, {:.2}] s",
+                    s.win.start, s.win.end
+                ),
+                title: "Section in regular waves: motions",
+                x: "t (s)",
+                y: "heave (mm), roll (°), sway (mm)",
+            },
+            &series,
+        )?;
     }
-    out.plot(
-        ctx,
-        Plot {
-            file: "motions.png",
-            caption: &format!(
-                "Motions of the section; the window is t ∈ [{:.2}, {:.2}] s",
-                s.win.start, s.win.end
-            ),
-            title: "Section in regular waves: motions",
-            x: "t (s)",
-            y: "heave (mm), roll (°), sway (mm)",
-        },
-        &motions,
-    )?;
     out.plot(
         ctx,
         Plot {
