@@ -1,5 +1,5 @@
 //! A fixed and a towed boom in a small tank with an oil layer: the oil gates count the oil
-//! beyond them, no oil is found inside the boom, the water's force on a boom at rest is its
+//! beyond them, no oil is found inside the boom, the water's load on a boom at rest is its
 //! buoyancy, and a towed boom moves at its speed.
 
 use boomsph_tests::Scratch;
@@ -58,20 +58,33 @@ fn a_fixed_boom_holds_its_buoyancy_and_the_gates_count_the_oil() {
     assert!(n_half[0] > 10.0);
     assert!(col(&r.oil, "boom_passed_percent").iter().all(|&p| p == 0.0));
     assert!(col(&r.oil, "boom_inside_count").iter().all(|&n| n == 0.0));
-    // at rest in still water: no net horizontal force or moment, and an upward force equal to
-    // the weight of the water the skirt displaces, ρ g × thickness × draught = 29.4 N/m
-    let fz = col(&r.bodies, "boom_fz");
-    let fx = col(&r.bodies, "boom_fx");
-    let m = col(&r.bodies, "boom_moment");
-    let buoyancy = 1000.0 * 9.81 * 0.03 * 0.1;
-    assert!(
-        (fz[0] / buoyancy - 1.0).abs() < 0.3,
-        "F_z = {} N/m against {buoyancy}",
-        fz[0]
-    );
-    assert!(fx[0].abs() < 0.1 * buoyancy, "F_x = {}", fx[0]);
-    assert!(m[0].abs() < 0.1 * buoyancy * 0.03, "moment {}", m[0]);
     assert!(scratch.path().join("oil.csv").exists());
+}
+
+#[test]
+fn the_water_holds_a_fixed_boom_up_by_its_buoyancy() {
+    // at rest in still water the load on the boom (the reaction of its fluid–boom pairs) has
+    // no net horizontal force or moment, and an upward force equal to the weight of the water
+    // the skirt displaces, ρ g × thickness × draught = 29.4 N/m, once the dynamic boundary
+    // particles carry the water's pressure (they start at ρ0: at t = 0 the pairs give half)
+    let scratch = Scratch::new("tiny-boom-still");
+    let r = go(&tank(&["time.end=0.3"]), scratch.path());
+    let col = |c: &str| r.bodies.column(c).unwrap();
+    let t = col("t");
+    let mean = |c: &str| {
+        let (sum, n) = (t.iter().zip(col(c)))
+            .filter(|(&t, _)| t >= 0.1)
+            .fold((0.0, 0), |(s, n), (_, v)| (s + v, n + 1));
+        sum / n as f64
+    };
+    let buoyancy = 1000.0 * 9.81 * 0.03 * 0.1;
+    let (fx, fz, m) = (mean("boom_fx"), mean("boom_fz"), mean("boom_moment"));
+    assert!(
+        (fz / buoyancy - 1.0).abs() < 0.3,
+        "F_z = {fz} N/m against {buoyancy}"
+    );
+    assert!(fx.abs() < 0.1 * buoyancy, "F_x = {fx}");
+    assert!(m.abs() < 0.1 * buoyancy * 0.03, "moment {m}");
 }
 
 #[test]

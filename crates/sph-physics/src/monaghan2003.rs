@@ -232,6 +232,36 @@ pub fn fluid_loads<K: Kernel>(
     loads
 }
 
+/// The fluid's load on every body that `selected` picks, in the current (sorted) state, as
+/// [F_x, F_z, moment about the origin] (N/m, N m/m) indexed by body index (zero for a body
+/// not picked): the same reaction of the fluid–wall pairs as the floating bodies' load
+/// ([`fluid_loads`]), for any body, so that its reported force is the one the fluid receives
+/// back and not the integral of its own particles' pressure (which dynamic boundary particles
+/// gather by continuity and which need not be the fluid's). Summed in particle order:
+/// deterministic for any thread count.
+pub fn reaction_loads<K: Kernel>(
+    kernel: &K,
+    params: &Params,
+    ps: &Particles,
+    cells: &CellList,
+    selected: &(dyn Fn(u16) -> bool + Sync),
+) -> Vec<[f64; 3]> {
+    let reactions = wall_reactions(kernel, params, ps, cells, selected);
+    let n = reactions
+        .iter()
+        .map(|&(k, _)| ps.body[k] as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut loads = vec![[0.0; 3]; n];
+    for (k, [fx, fz]) in reactions {
+        let l = &mut loads[ps.body[k] as usize];
+        l[0] += fx;
+        l[1] += fz;
+        l[2] += ps.x[k] * fz - ps.z[k] * fx;
+    }
+    loads
+}
+
 /// Where every moving body is at one stage (for the integrator): the floating bodies from
 /// their rigid states at that stage, the others from their prescribed motion at its time.
 pub(crate) struct Poses<'a> {

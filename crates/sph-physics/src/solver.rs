@@ -5,9 +5,11 @@
 use crate::english2021::{extrapolate_walls, WallExtrapolation};
 use crate::forces::{compute_rates, has_post_terms, Parts, Rates, Workspace};
 use crate::monaghan1989::{advance, save_state, time_step, BodyMotion, Stage};
-use crate::monaghan2003::{advance_body, fluid_loads, BodyLoad, FloatingRecord, Poses, RigidState};
+use crate::monaghan2003::{
+    advance_body, fluid_loads, reaction_loads, BodyLoad, FloatingRecord, Poses, RigidState,
+};
 use crate::params::{Integrator, Params, Shifting, WallModel};
-use crate::particles::{Kind, Particles};
+use crate::particles::{Kind, Particles, FIXED_BODY};
 use crate::shepard::{shepard_filter, WallsFilter};
 use crate::stepper::Stepper;
 use crate::sun2017::{shift_particles, ShiftWork};
@@ -46,6 +48,9 @@ pub struct Solver<K: Kernel> {
     rigid: Vec<RigidState>,
     /// Their loads at the last force evaluation.
     loads: Vec<BodyLoad>,
+    /// Whether any boundary particle belongs to a body (a paddle, a boom, a fixed, towed or
+    /// floating body): [`Solver::body_loads`] has something to measure.
+    has_bodies: bool,
     /// With Verlet: the floating bodies' states one step before `rigid`.
     rigid_prev: Vec<RigidState>,
     /// With Verlet: the steps since the last Euler step, that one included; `None` while the
@@ -69,6 +74,8 @@ impl<K: Kernel> Solver<K> {
         let kernel = K::new(params.h);
         update_pressure(&mut particles, &params);
         let cells = CellList::with_reach(limit, kernel.support_radius(), CELL_REACH);
+        let has_bodies = (0..particles.len())
+            .any(|k| particles.kind[k] == Kind::Boundary && particles.body[k] != FIXED_BODY);
         Solver {
             particles,
             kernel,
@@ -84,6 +91,7 @@ impl<K: Kernel> Solver<K> {
             walls: WallExtrapolation::default(),
             rigid: params.floating.iter().map(RigidState::at_rest).collect(),
             loads: vec![BodyLoad::default(); params.floating.len()],
+            has_bodies,
             rigid_prev: params.floating.iter().map(RigidState::at_rest).collect(),
             since_euler: None,
             sub_dt: 0.0,
@@ -495,6 +503,26 @@ impl<K: Kernel> Solver<K> {
         (bodies.iter().zip(&self.loads))
             .map(|(b, l)| b.accelerations(l, self.params.gravity))
             .collect()
+    }
+
+    /// The fluid's load on every body (not the fixed walls) in the current state, as [F_x,
+    /// F_z, moment about the origin] (N/m, N m/m) by body index: the reaction of its
+    /// fluid–body pairs ([`reaction_loads`], the sum that moves a floating body), with the
+    /// particles' positions and pressures after the last step (sorted into cell order first,
+    /// which the next step does anyway: the run's course does not change). Empty for a case
+    /// with no body.
+    pub fn body_loads(&mut self) -> Vec<[f64; 3]> {
+        if !self.has_bodies {
+            return Vec::new();
+        }
+        self.sort();
+        reaction_loads(
+            &self.kernel,
+            &self.params,
+            &self.particles,
+            &self.cells,
+            &|body| body != FIXED_BODY,
+        )
     }
 
     /// The smallest Δt limit of the floating bodies.

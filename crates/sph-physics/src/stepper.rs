@@ -54,6 +54,11 @@ pub trait Stepper {
     fn floating(&self) -> Vec<FloatingRecord> {
         Vec::new()
     }
+    /// The fluid's load on every body in the current state, as [F_x, F_z, moment about the
+    /// origin] by body index ([`Solver::body_loads`]); none by default.
+    fn body_loads(&mut self) -> Vec<[f64; 3]> {
+        Vec::new()
+    }
 }
 
 /// The state a checkpoint keeps of a [`Stepper`]: everything the next step depends on.
@@ -114,6 +119,9 @@ impl<T: Stepper + ?Sized> Stepper for Box<T> {
     }
     fn floating(&self) -> Vec<FloatingRecord> {
         (**self).floating()
+    }
+    fn body_loads(&mut self) -> Vec<[f64; 3]> {
+        (**self).body_loads()
     }
 }
 
@@ -178,6 +186,10 @@ impl<K: Kernel> Stepper for Solver<K> {
 
     fn floating(&self) -> Vec<FloatingRecord> {
         Solver::floating(self)
+    }
+
+    fn body_loads(&mut self) -> Vec<[f64; 3]> {
+        Solver::body_loads(self)
     }
 }
 

@@ -24,10 +24,6 @@ pub struct BuiltBody {
     pub law: BodyLaw,
     /// Derived wave parameters (paddles).
     pub wave: Option<WaveInfo>,
-    /// Ids of the body's face-layer particles (within Δx of its face).
-    pub face: Vec<u32>,
-    /// Face normal (into the fluid) of each face particle.
-    pub face_normals: Vec<(f64, f64)>,
     /// Reference point of the moment at rest (m): a paddle's bottom, a boom's waterline point.
     pub pivot: (f64, f64),
     /// The boom's shape at rest, for booms.
@@ -379,42 +375,17 @@ fn boundary_particle(w: &WallParticle, body: u16, rho_ref: f64, dx: f64) -> NewP
     }
 }
 
-/// Pushes `walls` onto `ps` as the boundary particles of `body`; the ids and face normals of
-/// those `on_face` says are on the body's face (the layer the force is taken over).
+/// Pushes `walls` onto `ps` as the boundary particles of `body`.
 fn push_body(
     ps: &mut Particles,
     walls: impl IntoIterator<Item = WallParticle>,
     body: u16,
     rho_ref: f64,
     dx: f64,
-    on_face: impl Fn(&WallParticle) -> bool,
-) -> (Vec<u32>, Vec<(f64, f64)>) {
-    let mut face = Vec::new();
-    let mut face_normals = Vec::new();
+) {
     for w in walls {
-        if on_face(&w) {
-            face.push(ps.len() as u32);
-            face_normals.push((w.normal.x, w.normal.y));
-        }
         ps.push(boundary_particle(&w, body, rho_ref, dx));
     }
-    (face, face_normals)
-}
-
-/// Pushes the particles `walls` that fill a closed outline (`line`) as body `body`; its face
-/// layer is the particles within Δx of the outline.
-fn push_filled(
-    ps: &mut Particles,
-    walls: Vec<WallParticle>,
-    line: sph_boundaries::WallLine,
-    body: u16,
-    rho_ref: f64,
-    dx: f64,
-) -> (Vec<u32>, Vec<(f64, f64)>) {
-    let faces = WallSet::new(vec![line]);
-    push_body(ps, walls, body, rho_ref, dx, |w| {
-        faces.query(w.pos).is_some_and(|q| q.distance < dx)
-    })
 }
 
 /// A paddle's particles (pushed onto `ps` as body `body`) and its body record.
@@ -434,13 +405,11 @@ fn paddle_body(
     let walls = WallSet::new(vec![case.paddle_line(paddle)]).particles(dx, layers);
     // the bed's particles are below the paddle's bottom
     let own = walls.into_iter().filter(|w| w.pos.y > z0);
-    let (face, face_normals) = push_body(ps, own, body, rho_ref, dx, |w| paddle.x - w.pos.x < dx);
+    push_body(ps, own, body, rho_ref, dx);
     BuiltBody {
         name: paddle.name.clone(),
         law: BodyLaw::Piston(law),
         wave: Some(info),
-        face,
-        face_normals,
         pivot: (paddle.x, z0),
         boom: None,
         floating: None,
@@ -458,14 +427,7 @@ fn boom_body(
     let dx = case.fluid.dx;
     let rho_ref = case.fluid.phases[0].rho0;
     let boom = case.boom_of(spec);
-    let (face, face_normals) = push_filled(
-        ps,
-        boom.particles(dx, layers),
-        boom.wall_line(),
-        body,
-        rho_ref,
-        dx,
-    );
+    push_body(ps, boom.particles(dx, layers), body, rho_ref, dx);
     let (law, floating) = match &spec.motion {
         BoomMotion::Fixed => (BodyLaw::Fixed, None),
         BoomMotion::Towed { speed } => (
@@ -481,8 +443,6 @@ fn boom_body(
         name: spec.name.clone(),
         law,
         wave: None,
-        face,
-        face_normals,
         pivot: (boom.x, boom.waterline),
         boom: Some(boom),
         floating,
@@ -501,14 +461,7 @@ fn outline_body(
     let dx = case.fluid.dx;
     let rho_ref = case.fluid.phases[0].rho0;
     let outline = case.body_outline(spec);
-    let (face, face_normals) = push_filled(
-        ps,
-        outline.particles(dx, layers),
-        outline.wall_line(),
-        body,
-        rho_ref,
-        dx,
-    );
+    push_body(ps, outline.particles(dx, layers), body, rho_ref, dx);
     let (law, floating) = match &spec.motion {
         BodyMotionSpec::Fixed => (BodyLaw::Fixed, None),
         BodyMotionSpec::Towed { vx, vz } => (BodyLaw::Towed { vx: *vx, vz: *vz }, None),
@@ -518,8 +471,6 @@ fn outline_body(
         name: spec.name.clone(),
         law,
         wave: None,
-        face,
-        face_normals,
         pivot: outline.centroid(),
         boom: None,
         floating,

@@ -483,35 +483,27 @@ impl BodyPose {
     }
 }
 
-/// One row of `bodies.csv`: each body's displacement, velocity and force (N/m); for a
-/// floating body also its heave, angle, the fluid's load from the coupling
-/// ([`sph_physics::monaghan2003`]) and each line's tension.
-pub fn body_row(ps: &Particles, built: &Built, t: f64, floating: &[FloatingRecord]) -> Vec<f64> {
+/// One row of `bodies.csv`: each body's displacement, velocity and the fluid's load on it (N/m,
+/// and the moment about its pivot, N m/m) in this state, the reaction of its fluid–body pairs
+/// (`body_loads`, by body index, moments about the origin; NaN where missing); for a floating
+/// body also its heave, angle, the coupling's load at the last force evaluation with its moment
+/// about the centre of gravity ([`sph_physics::monaghan2003`]), and each line's tension.
+pub fn body_row(
+    built: &Built,
+    t: f64,
+    floating: &[FloatingRecord],
+    body_loads: &[[f64; 3]],
+) -> Vec<f64> {
     let mut row = vec![t];
-    if built.bodies.is_empty() {
-        return row;
-    }
-    // position of each particle id in the (sorted) arrays
-    let mut at = vec![0usize; ps.id_count()];
-    for (i, &id) in ps.id.iter().enumerate() {
-        at[id as usize] = i;
-    }
-    let dx = built.params.dx;
     for (k, b) in built.bodies.iter().enumerate() {
         let pose = BodyPose::of(built, k, t, floating);
-        let (bx, bu) = (pose.dx, pose.vx);
         let (px, pz) = pose.from_rest(b.pivot.0, b.pivot.1);
-        let (mut fx, mut fz, mut m) = (0.0, 0.0, 0.0);
-        let (sin, cos) = pose.theta.sin_cos();
-        for (&id, &(nx0, nz0)) in b.face.iter().zip(&b.face_normals) {
-            let (nx, nz) = (cos * nx0 - sin * nz0, sin * nx0 + cos * nz0);
-            let i = at[id as usize];
-            let (f_x, f_z) = (-ps.p[i] * dx * nx, -ps.p[i] * dx * nz);
-            fx += f_x;
-            fz += f_z;
-            m += (ps.x[i] - px) * f_z - (ps.z[i] - pz) * f_x;
-        }
-        row.extend([bx, bu, fx, fz, m]);
+        let [fx, fz, m] = body_loads
+            .get(k + 1)
+            .map_or([f64::NAN; 3], |&[fx, fz, m0]| {
+                [fx, fz, m0 - (px * fz - pz * fx)]
+            });
+        row.extend([pose.dx, pose.vx, fx, fz, m]);
         if let Some(fb) = &b.floating {
             let rec = floating.iter().find(|r| r.body.body == fb.body);
             let (load, state) = rec.map_or((Default::default(), RigidState::at_rest(fb)), |r| {

@@ -48,6 +48,9 @@ pub struct At<'a, K: Kernel> {
     pub last_dt: f64,
     /// The floating bodies' states and loads.
     pub floating: &'a [FloatingRecord],
+    /// The fluid's load on each body in this state, by body index
+    /// ([`sph_physics::Stepper::body_loads`]).
+    pub body_loads: &'a [[f64; 3]],
     /// Fluid particles excluded so far ([`crate::exclusion`]).
     pub excluded: usize,
 }
@@ -324,7 +327,7 @@ impl<K: Kernel> Recorder<K> for Bodies {
     }
     fn sample(&mut self, at: &At<K>) {
         self.0
-            .push(body_row(at.particles, at.built, at.t, at.floating));
+            .push(body_row(at.built, at.t, at.floating, at.body_loads));
     }
 }
 

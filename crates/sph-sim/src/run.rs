@@ -366,6 +366,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
 
     /// One diagnostics sample: every recorder's row, then the observer.
     fn sample(&mut self, observer: &mut (dyn FnMut(&Sample) + Send)) -> Result<()> {
+        let body_loads = self.solver.body_loads();
         let s = &self.solver;
         let t = s.time();
         let ps = s.particles();
@@ -386,6 +387,7 @@ impl<'a, K: Kernel, S: Stepper> Run<'a, K, S> {
             steps: s.steps(),
             last_dt: s.last_dt(),
             floating: &floating,
+            body_loads: &body_loads,
             excluded: self.exclusion.count(),
         };
         for r in &mut self.recorders {
