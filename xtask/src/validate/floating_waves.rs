@@ -170,14 +170,8 @@ impl<'a> Section<'a> {
         } else {
             ("sundsdal2025_rao_sway_fixed.csv", 6)
         };
-        let (
-            paddle,
-            RegularWave {
-                height,
-                period,
-                ramp_periods,
-            },
-        ) = regular_paddle(case, "section's flume")?;
+        let (paddle, wave): (_, RegularWave) = regular_paddle(case, "section's flume")?;
+        let (height, period) = (wave.height, wave.period);
         let rows = ctx.read_reference(table)?;
         let Some(exp) = measured_at(&rows, period, height) else {
             bail!(
@@ -187,6 +181,7 @@ impl<'a> Section<'a> {
         };
         let g = case.gravity_magnitude();
         let depth = case.paddle_depth(&paddle);
+        let ramp_periods = wave.ramp_periods;
         let wave = LinearWave::new(period, depth, g);
         let (xb, _) = case.body_outline(body).centroid();
         let x_near = gauge_x(case, "near")?;
