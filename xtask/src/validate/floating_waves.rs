@@ -275,7 +275,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     let motions = match s.floating {
         Some(floating) => {
             let m = Motions::of(&report, s.name)?;
-            responses(&mut out, ctx, &s, &m, zeta);
+            responses(&mut out, ctx, &s, floating, &m, zeta);
             moorings(&mut out, &s, floating, &m, &report)?;
             Some(m)
         }
@@ -378,29 +378,48 @@ fn incident_wave(out: &mut Outcome, s: &Section, r: &Records) -> f64 {
 }
 
 /// The heave and roll amplitudes, their growth over the window, and their responses to the
-/// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks.
-fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Motions, zeta: f64) {
+/// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks: of the
+/// motions that are free (`floating.heave`, `floating.pitch`; a held one has no response).
+fn responses(
+    out: &mut Outcome,
+    ctx: &Ctx,
+    s: &Section,
+    floating: &Floating,
+    r: &Motions,
+    zeta: f64,
+) {
     let a_heave = s.amplitude(&r.t, &r.heave);
     let a_roll = s.amplitude(&r.t, &r.roll).to_radians();
     let k0 = s.omega * s.omega / s.g;
-    out.metric(
-        "heave_amplitude",
-        1000.0 * a_heave,
-        "mm",
-        2,
-        "reported: first harmonic",
-    );
-    out.metric(
-        "roll_amplitude",
-        a_roll.to_degrees(),
-        "°",
-        2,
-        "reported: first harmonic",
-    );
+    let free = |what: &str| match what {
+        "heave" => floating.heave,
+        _ => floating.pitch,
+    };
+    if floating.heave {
+        out.metric(
+            "heave_amplitude",
+            1000.0 * a_heave,
+            "mm",
+            2,
+            "reported: first harmonic",
+        );
+    }
+    if floating.pitch {
+        out.metric(
+            "roll_amplitude",
+            a_roll.to_degrees(),
+            "°",
+            2,
+            "reported: first harmonic",
+        );
+    }
     // how steady the motions are: the last half of the window against the first
     let win = s.win;
     let mid = 0.5 * (win.start + win.end);
     for (what, v) in [("heave", &r.heave), ("roll", &r.roll)] {
+        if !free(what) {
+            continue;
+        }
         let first = amplitude(&r.t, v, s.omega, win.start, mid);
         let last = amplitude(&r.t, v, s.omega, mid, win.end);
         out.metric(
@@ -416,6 +435,12 @@ fn responses(out: &mut Outcome, ctx: &Ctx, s: &Section, r: &Motions, zeta: f64) 
         ("heave", a_heave / zeta, exp.heave, &HEAVE, "ζ3/ζa"),
         ("roll", a_roll / (k0 * zeta), exp.roll, &ROLL, "ξ5/(k ζa)"),
     ] {
+        if !free(what) {
+            out.notes.push(format!(
+                "The section's {what} is held: it has no {what} response to compare."
+            ));
+            continue;
+        }
         let err = 100.0 * (value / reference - 1.0);
         out.metric(
             &format!("{what}_response"),
