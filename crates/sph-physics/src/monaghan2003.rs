@@ -220,16 +220,30 @@ pub fn fluid_loads<K: Kernel>(
     let slot = slots(bodies);
     let of = |body: u16| slot.get(body as usize).copied().flatten();
     let reactions = wall_reactions(kernel, params, ps, cells, &|body| of(body).is_some());
-    // summed in particle order: deterministic for any thread count
-    for (k, [fx, fz]) in reactions {
-        let Some(b) = of(ps.body[k]) else { continue };
-        let s = &states[b];
+    sum_loads(&reactions, ps, &mut loads, |body| {
+        of(body).map(|b| (b, [states[b].x, states[b].z]))
+    });
+    loads
+}
+
+/// Adds each reaction `(k, [f_x, f_z])` of a body particle k to its body's load in `loads`:
+/// `at(body)` gives the load's index and the point its moment is taken about, or `None` for a
+/// body not summed. In particle order: deterministic for any thread count.
+fn sum_loads(
+    reactions: &[(usize, [f64; 2])],
+    ps: &Particles,
+    loads: &mut [[f64; 3]],
+    at: impl Fn(u16) -> Option<(usize, [f64; 2])>,
+) {
+    for &(k, [fx, fz]) in reactions {
+        let Some((b, [x0, z0])) = at(ps.body[k]) else {
+            continue;
+        };
         let l = &mut loads[b];
         l[0] += fx;
         l[1] += fz;
-        l[2] += (ps.x[k] - s.x) * fz - (ps.z[k] - s.z) * fx;
+        l[2] += (ps.x[k] - x0) * fz - (ps.z[k] - z0) * fx;
     }
-    loads
 }
 
 /// The fluid's load on every body that `selected` picks, in the current (sorted) state, as
@@ -253,12 +267,9 @@ pub fn reaction_loads<K: Kernel>(
         .max()
         .unwrap_or(0);
     let mut loads = vec![[0.0; 3]; n];
-    for (k, [fx, fz]) in reactions {
-        let l = &mut loads[ps.body[k] as usize];
-        l[0] += fx;
-        l[1] += fz;
-        l[2] += ps.x[k] * fz - ps.z[k] * fx;
-    }
+    sum_loads(&reactions, ps, &mut loads, |body| {
+        Some((body as usize, [0.0, 0.0]))
+    });
     loads
 }
 

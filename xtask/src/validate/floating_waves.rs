@@ -377,70 +377,33 @@ fn incident_wave(out: &mut Outcome, s: &Section, r: &Records) -> f64 {
     zeta
 }
 
-/// The heave and roll amplitudes, their growth over the window, and their responses to the
-/// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks: of the
-/// motions that are free (`floating.heave`, `floating.pitch`; a held one has no response).
-fn responses(
-    out: &mut Outcome,
-    ctx: &Ctx,
-    s: &Section,
-    floating: &Floating,
-    r: &Motions,
-    zeta: f64,
-) {
-    let a_heave = s.amplitude(&r.t, &r.heave);
-    let a_roll = s.amplitude(&r.t, &r.roll).to_radians();
-    let k0 = s.omega * s.omega / s.g;
-    let free = |what: &str| match what {
-        "heave" => floating.heave,
-        _ => floating.pitch,
-    };
-    if floating.heave {
-        out.metric(
-            "heave_amplitude",
-            1000.0 * a_heave,
-            "mm",
-            2,
-            "reported: first harmonic",
-        );
-    }
-    if floating.pitch {
-        out.metric(
-            "roll_amplitude",
-            a_roll.to_degrees(),
-            "°",
-            2,
-            "reported: first harmonic",
-        );
-    }
-    // how steady the motions are: the last half of the window against the first
-    let win = s.win;
-    let mid = 0.5 * (win.start + win.end);
-    for (what, v) in [("heave", &r.heave), ("roll", &r.roll)] {
-        if !free(what) {
-            continue;
-        }
-        let first = amplitude(&r.t, v, s.omega, win.start, mid);
-        let last = amplitude(&r.t, v, s.omega, mid, win.end);
-        out.metric(
-            &format!("{what}_growth"),
-            100.0 * (last / first - 1.0),
-            "%",
-            0,
-            "reported: the amplitude over the window's second half against its first (0 when steady)",
-        );
-    }
-    let (exp, series) = (s.exp, s.series);
-    for (what, value, reference, bound, def) in [
-        ("heave", a_heave / zeta, exp.heave, &HEAVE, "ζ3/ζa"),
-        ("roll", a_roll / (k0 * zeta), exp.roll, &ROLL, "ξ5/(k ζa)"),
-    ] {
-        if !free(what) {
-            out.notes.push(format!(
-                "The section's {what} is held: it has no {what} response to compare."
-            ));
-            continue;
-        }
+/// One of the section's motions as `responses` measures it.
+struct Freedom<'a> {
+    what: &'static str,
+    /// whether the case leaves it free (a held motion has no response)
+    free: bool,
+    record: &'a [f64],
+    /// its first-harmonic amplitude as reported, with its unit
+    shown: (f64, &'static str),
+    /// the response operator's value and the experiment's
+    response: f64,
+    reference: f64,
+    bound: &'static ByResolution,
+    def: &'static str,
+}
+
+impl Freedom<'_> {
+    /// The response against the experiment's, its error and the bound's check.
+    fn compare(&self, out: &mut Outcome, ctx: &Ctx, s: &Section) {
+        let Freedom {
+            what,
+            response: value,
+            reference,
+            bound,
+            def,
+            ..
+        } = *self;
+        let (exp, series) = (s.exp, s.series);
         let err = 100.0 * (value / reference - 1.0);
         out.metric(
             &format!("{what}_response"),
@@ -471,6 +434,80 @@ fn responses(
             ),
             b.check(err),
         );
+    }
+}
+
+/// The heave and roll amplitudes, their growth over the window, and their responses to the
+/// incident amplitude `zeta` (m) against the experiment's, with the bounds' checks: of the
+/// motions that are free (`floating.heave`, `floating.pitch`; a held one has no response).
+fn responses(
+    out: &mut Outcome,
+    ctx: &Ctx,
+    s: &Section,
+    floating: &Floating,
+    r: &Motions,
+    zeta: f64,
+) {
+    let a_heave = s.amplitude(&r.t, &r.heave);
+    let a_roll = s.amplitude(&r.t, &r.roll).to_radians();
+    let k0 = s.omega * s.omega / s.g;
+    let exp = s.exp;
+    let motions = [
+        Freedom {
+            what: "heave",
+            free: floating.heave,
+            record: &r.heave,
+            shown: (1000.0 * a_heave, "mm"),
+            response: a_heave / zeta,
+            reference: exp.heave,
+            bound: &HEAVE,
+            def: "ζ3/ζa",
+        },
+        Freedom {
+            what: "roll",
+            free: floating.pitch,
+            record: &r.roll,
+            shown: (a_roll.to_degrees(), "°"),
+            response: a_roll / (k0 * zeta),
+            reference: exp.roll,
+            bound: &ROLL,
+            def: "ξ5/(k ζa)",
+        },
+    ];
+    let free = || motions.iter().filter(|m| m.free);
+    for m in free() {
+        let (value, unit) = m.shown;
+        out.metric(
+            &format!("{}_amplitude", m.what),
+            value,
+            unit,
+            2,
+            "reported: first harmonic",
+        );
+    }
+    // how steady the motions are: the last half of the window against the first
+    let win = s.win;
+    let mid = 0.5 * (win.start + win.end);
+    for m in free() {
+        let first = amplitude(&r.t, m.record, s.omega, win.start, mid);
+        let last = amplitude(&r.t, m.record, s.omega, mid, win.end);
+        out.metric(
+            &format!("{}_growth", m.what),
+            100.0 * (last / first - 1.0),
+            "%",
+            0,
+            "reported: the amplitude over the window's second half against its first (0 when steady)",
+        );
+    }
+    for m in &motions {
+        if m.free {
+            m.compare(out, ctx, s);
+        } else {
+            out.notes.push(format!(
+                "The section's {0} is held: it has no {0} response to compare.",
+                m.what
+            ));
+        }
     }
 }
 
