@@ -7,6 +7,7 @@
 
 mod bench;
 mod converge;
+mod fit;
 mod validate;
 
 use clap::{Parser, Subcommand};

@@ -141,15 +141,9 @@ pub fn fitted_order(e: &Errors) -> Fit {
             Order::TooFew
         }
     } else {
-        let n = used as f64;
-        let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
-        let my = points.iter().map(|p| p.1).sum::<f64>() / n;
-        let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
-        let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        if sxx > 0.0 {
-            Order::Observed(sxy / sxx)
-        } else {
-            Order::Undefined
+        match crate::fit::slope(&points) {
+            Some(p) => Order::Observed(p),
+            None => Order::Undefined,
         }
     };
     Fit {

@@ -37,9 +37,7 @@ fn fit(stats: &[sph_sim::phase_diagnostics::PhaseStats], u: f64, ts: f64) -> (f6
         win.iter().map(|p| p.0).sum::<f64>() / n,
         win.iter().map(|p| p.1).sum::<f64>() / n,
     );
-    let sxx: f64 = win.iter().map(|p| (p.0 - mt).powi(2)).sum();
-    let sxz: f64 = win.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum();
-    let u_fit = sxz / sxx;
+    let u_fit = crate::fit::slope(&win).unwrap_or(f64::NAN);
     let zs = mz - u * mt;
     let mae = win.iter().map(|p| (p.1 - zs - u * p.0).abs()).sum::<f64>() / n;
     (n, u_fit, zs, mae)

@@ -14,6 +14,9 @@ struct Flume {
     w: LinearWave,
     /// Still-water depth at the paddle (m).
     depth: f64,
+    /// The paddle's rest position and ramp (s).
+    xp: f64,
+    ramp: f64,
     /// The start of the damping zone (m).
     xs: f64,
     /// The windows of [`FLUME_GAUGES`].
@@ -74,6 +77,8 @@ impl Flume {
             period,
             w,
             depth,
+            xp,
+            ramp: ramp_periods * period,
             xs,
             windows,
             t_reflected,
@@ -178,6 +183,65 @@ impl Flume {
         }
         Ok(())
     }
+    /// The loss of height along the flume in the steady wave train: the first-harmonic
+    /// height at every gauge from half a wavelength past the paddle (its evanescent modes
+    /// gone) to the damping zone, over the same whole number of periods at all of them (the
+    /// last ones of the run, after the first fully ramped wave has passed the farthest gauge
+    /// at the group velocity and one period more), and the least-squares slope of ln H
+    /// against x. Unlike the heights of the three windows, each of which opens one period
+    /// behind the front of the train, this compares the gauges at the same times, clear of
+    /// the front's transient. Waves the damping zone reflects reach the farthest gauges
+    /// inside this window, but it reflects too little to matter (K_r = 0.003 at `--full`).
+    /// A note in the report (not snapshotted): the case file's gauges give it; others added
+    /// with `--set` are used as well.
+    fn steady_loss(&self, report: &RunReport) -> Result<String> {
+        let (w, period) = (&self.w, self.period);
+        let mut gauges: Vec<(&str, f64)> = self
+            .case
+            .output
+            .gauges
+            .iter()
+            .filter(|g| g.x - self.xp >= 0.5 * w.length - 1e-3 && g.x <= self.xs)
+            .map(|g| (g.name.as_str(), g.x))
+            .collect();
+        gauges.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let t = column(&report.gauges, "t")?;
+        let x_last = gauges.last().map_or(self.xp, |g| g.1);
+        let t_steady = self.ramp + (x_last - self.xp) / w.group_velocity + period;
+        let t_end = report.summary.simulated_time_s;
+        let periods = ((t_end - t_steady) / period).floor();
+        let t0 = t_end - periods * period;
+        let mut points = Vec::new();
+        if periods >= 1.0 {
+            for &(name, x) in &gauges {
+                let eta = column(&report.gauges, &format!("{name}_eta"))?;
+                if let Some(h) = harmonic_height(&t, &eta, t0, t_end, period) {
+                    points.push((x, h));
+                }
+            }
+        }
+        let span = points.last().map_or(0.0, |p| p.0) - points.first().map_or(0.0, |p| p.0);
+        if points.len() < 4 || span < w.length {
+            return Ok(format!(
+                "Steady loss along the flume: not measured ({} gauges between half a wavelength from the paddle and the damping zone with a whole period of the steady train, t ∈ [{t_steady:.2}, {t_end:.2}] s; it needs four, spanning a wavelength at least).",
+                points.len()
+            ));
+        }
+        let xy: Vec<(f64, f64)> = points.iter().map(|&(x, h)| (x, h.ln())).collect();
+        let slope = crate::fit::slope(&xy).unwrap_or(f64::NAN);
+        let heights: Vec<String> = points
+            .iter()
+            .map(|(x, h)| format!("{:.1} mm at {x:.2} m", 1000.0 * h))
+            .collect();
+        Ok(format!(
+            "Steady loss along the flume: over the {periods} periods t ∈ [{t0:.2}, {t_end:.2}] s the first-harmonic height falls by {:.2} % per metre ({:.2} % per wavelength; the least-squares slope of ln H against x) from x = {:.2} to {:.2} m: {}.",
+            -100.0 * slope,
+            -100.0 * slope * w.length,
+            points[0].0,
+            points[points.len() - 1].0,
+            heights.join(", ")
+        ))
+    }
 }
 
 /// `regular-waves-flume`.
@@ -188,6 +252,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
     let series = flume.heights(ctx, &report.gauges, &mut out)?;
     out.notes.push(flume.theory_note());
     flume.reflection(&report, &mut out)?;
+    out.notes.push(flume.steady_loss(&report)?);
     let plot = Plot {
         file: "gauges.png",
         caption: "Free-surface elevation at 1, 1.5 and 2 wavelengths from the paddle",

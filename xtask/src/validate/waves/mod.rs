@@ -36,6 +36,25 @@ pub struct WaveStats {
     pub trough: f64,
 }
 
+/// Twice the amplitude of η's first harmonic at `period` over [t0, t1] (a whole number of
+/// periods), its mean removed; `None` with fewer than ten samples or a non-finite one.
+pub fn harmonic_height(t: &[f64], eta: &[f64], t0: f64, t1: f64, period: f64) -> Option<f64> {
+    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] < t1).collect();
+    if idx.len() < 10 || idx.iter().any(|&i| !eta[i].is_finite()) {
+        return None;
+    }
+    let n = idx.len() as f64;
+    let mean = idx.iter().map(|&i| eta[i]).sum::<f64>() / n;
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let (mut a, mut b) = (0.0, 0.0);
+    for &i in &idx {
+        let (s, c) = (omega * t[i]).sin_cos();
+        a += (eta[i] - mean) * c;
+        b += (eta[i] - mean) * s;
+    }
+    Some(2.0 * (2.0 / n) * a.hypot(b))
+}
+
 /// Zero-upcrossing analysis of η(t) over [t0, t1]; NaN heights where no whole wave fits.
 pub fn wave_stats(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> WaveStats {
     let idx: Vec<usize> = (0..t.len())
@@ -242,6 +261,21 @@ mod tests {
         assert!((s.height - 0.08).abs() < 1e-3, "{s:?}");
         assert!((s.mean - 0.03).abs() < 2e-3);
         assert!(s.waves >= 9);
+    }
+
+    #[test]
+    fn first_harmonic_height_leaves_the_mean_and_the_second_harmonic() {
+        let t: Vec<f64> = (0..600).map(|i| i as f64 * 0.02).collect();
+        let eta: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.01 + 0.04 * (5.236 * t + 0.3).cos() + 0.005 * (10.472 * t).sin())
+            .collect();
+        let h = harmonic_height(&t, &eta, 2.4, 8.4, 1.2).unwrap();
+        assert!((h - 0.08).abs() < 1e-4, "{h}");
+        assert_eq!(harmonic_height(&t, &eta, 2.4, 2.5, 1.2), None);
+        let mut bad = eta.clone();
+        bad[200] = f64::NAN;
+        assert_eq!(harmonic_height(&t, &bad, 2.4, 8.4, 1.2), None);
     }
 
     #[test]
