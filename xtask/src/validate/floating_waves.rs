@@ -24,7 +24,7 @@
 //!
 //! Both responses are compared with the experiment at the case's period and height.
 
-use super::waves::{column, fourier, gauge_x, goda_suzuki, regular_paddle, RegularWave};
+use super::waves::{amplitude, column, gauge_x, goda_suzuki, regular_paddle, RegularWave};
 use super::{Bound, ByResolution, Ctx, Outcome, Plot};
 use anyhow::{anyhow, bail, Result};
 use sph_boundaries::wavemaker::LinearWave;
@@ -93,21 +93,6 @@ fn measured_at(rows: &[Vec<f64>], period: f64, height: f64) -> Option<Measured> 
         }
         _ => None,
     })
-}
-
-/// The amplitude of the first harmonic at ω of `v(t)` over [t0, t1], about the mean of its
-/// samples there (so that a window a sample short of whole periods leaks nothing of the mean).
-fn amplitude(t: &[f64], v: &[f64], omega: f64, t0: f64, t1: f64) -> f64 {
-    let inside: Vec<f64> = t
-        .iter()
-        .zip(v)
-        .filter(|(&t, v)| t >= t0 && t <= t1 && v.is_finite())
-        .map(|(_, &v)| v)
-        .collect();
-    let mean = inside.iter().sum::<f64>() / inside.len().max(1) as f64;
-    let about: Vec<f64> = v.iter().map(|v| v - mean).collect();
-    let (re, im) = fourier(t, &about, omega, t0, t1);
-    re.hypot(im)
 }
 
 /// The measuring windows of the case.
@@ -608,18 +593,5 @@ mod tests {
         assert_eq!((m.heave, m.roll, m.zeta), (1.1521, 2.1181, 0.01183));
         assert_eq!(measured_at(&rows, 1.072, 0.04), None);
         assert_eq!(measured_at(&rows, 1.1, 0.024), None);
-    }
-
-    #[test]
-    fn amplitude_of_a_shifted_sine_over_whole_periods() {
-        let omega = 2.0 * PI / 1.072;
-        let t: Vec<f64> = (0..3000).map(|k| k as f64 * 0.01).collect();
-        let v: Vec<f64> = t
-            .iter()
-            .map(|&t| 0.3 + 0.0137 * (omega * t + 0.4).sin() + 0.002 * (2.0 * omega * t).cos())
-            .collect();
-        let a = amplitude(&t, &v, omega, 5.0, 5.0 + 4.0 * 1.072);
-        // the samples span the window less a part of one interval: 0.5 % at 0.01 s
-        assert!((a - 0.0137).abs() < 0.005 * 0.0137, "{a}");
     }
 }

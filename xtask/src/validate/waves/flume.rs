@@ -215,7 +215,8 @@ impl Flume {
         if periods >= 1.0 {
             for &(name, x) in &gauges {
                 let eta = column(&report.gauges, &format!("{name}_eta"))?;
-                if let Some(h) = harmonic_height(&t, &eta, t0, t_end, period) {
+                let h = 2.0 * amplitude(&t, &eta, 2.0 * PI / period, t0, t_end);
+                if h.is_finite() && h > 0.0 {
                     points.push((x, h));
                 }
             }

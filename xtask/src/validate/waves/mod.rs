@@ -36,25 +36,6 @@ pub struct WaveStats {
     pub trough: f64,
 }
 
-/// Twice the amplitude of η's first harmonic at `period` over [t0, t1] (a whole number of
-/// periods), its mean removed; `None` with fewer than ten samples or a non-finite one.
-pub fn harmonic_height(t: &[f64], eta: &[f64], t0: f64, t1: f64, period: f64) -> Option<f64> {
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] < t1).collect();
-    if idx.len() < 10 || idx.iter().any(|&i| !eta[i].is_finite()) {
-        return None;
-    }
-    let n = idx.len() as f64;
-    let mean = idx.iter().map(|&i| eta[i]).sum::<f64>() / n;
-    let omega = 2.0 * std::f64::consts::PI / period;
-    let (mut a, mut b) = (0.0, 0.0);
-    for &i in &idx {
-        let (s, c) = (omega * t[i]).sin_cos();
-        a += (eta[i] - mean) * c;
-        b += (eta[i] - mean) * s;
-    }
-    Some(2.0 * (2.0 / n) * a.hypot(b))
-}
-
 /// Zero-upcrossing analysis of η(t) over [t0, t1]; NaN heights where no whole wave fits.
 pub fn wave_stats(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> WaveStats {
     let idx: Vec<usize> = (0..t.len())
@@ -124,6 +105,21 @@ pub(super) fn fourier(t: &[f64], eta: &[f64], omega: f64, t0: f64, t1: f64) -> (
         span += dt;
     }
     (2.0 * re / span, 2.0 * im / span)
+}
+
+/// The amplitude of the first harmonic at ω of `v(t)` over [t0, t1], about the mean of its
+/// samples there (so that a window a sample short of whole periods leaks nothing of the mean).
+pub fn amplitude(t: &[f64], v: &[f64], omega: f64, t0: f64, t1: f64) -> f64 {
+    let inside: Vec<f64> = t
+        .iter()
+        .zip(v)
+        .filter(|(&t, v)| t >= t0 && t <= t1 && v.is_finite())
+        .map(|(_, &v)| v)
+        .collect();
+    let mean = inside.iter().sum::<f64>() / inside.len().max(1) as f64;
+    let about: Vec<f64> = v.iter().map(|v| v - mean).collect();
+    let (re, im) = fourier(t, &about, omega, t0, t1);
+    re.hypot(im)
 }
 
 /// Reflection coefficient |R|/|I| by the two-gauge method of Goda & Suzuki (1976) at the wave
@@ -264,18 +260,16 @@ mod tests {
     }
 
     #[test]
-    fn first_harmonic_height_leaves_the_mean_and_the_second_harmonic() {
-        let t: Vec<f64> = (0..600).map(|i| i as f64 * 0.02).collect();
-        let eta: Vec<f64> = t
+    fn amplitude_of_a_shifted_sine_over_whole_periods() {
+        let omega = 2.0 * PI / 1.072;
+        let t: Vec<f64> = (0..3000).map(|k| k as f64 * 0.01).collect();
+        let v: Vec<f64> = t
             .iter()
-            .map(|&t| 0.01 + 0.04 * (5.236 * t + 0.3).cos() + 0.005 * (10.472 * t).sin())
+            .map(|&t| 0.3 + 0.0137 * (omega * t + 0.4).sin() + 0.002 * (2.0 * omega * t).cos())
             .collect();
-        let h = harmonic_height(&t, &eta, 2.4, 8.4, 1.2).unwrap();
-        assert!((h - 0.08).abs() < 1e-4, "{h}");
-        assert_eq!(harmonic_height(&t, &eta, 2.4, 2.5, 1.2), None);
-        let mut bad = eta.clone();
-        bad[200] = f64::NAN;
-        assert_eq!(harmonic_height(&t, &bad, 2.4, 8.4, 1.2), None);
+        let a = amplitude(&t, &v, omega, 5.0, 5.0 + 4.0 * 1.072);
+        // the samples span the window less a part of one interval: 0.5 % at 0.01 s
+        assert!((a - 0.0137).abs() < 0.005 * 0.0137, "{a}");
     }
 
     #[test]
