@@ -21,7 +21,7 @@ const CRATES: [&str; 7] = [
 const SIM_LEVELS: [&[&str]; 6] = [
     &["error", "output", "progress"],
     &["build", "probes", "phase_diagnostics"],
-    &["gauges", "exclusion"],
+    &["gauges", "exclusion", "noise"],
     &["recorders"],
     &["checkpoint", "report"],
     &["run"],

@@ -16,6 +16,7 @@ pub mod checkpoint;
 pub mod error;
 pub mod exclusion;
 pub mod gauges;
+pub mod noise;
 pub mod output;
 pub mod phase_diagnostics;
 pub mod probes;

@@ -38,21 +38,28 @@ impl ProbeIndex {
         }
     }
 
+    /// Calls `f(i)` for the particle index i of every fluid particle strictly within `radius`
+    /// of (x, z), in increasing order of the index (so sums over them are reproducible).
+    pub fn visit_sorted_within<F: FnMut(usize)>(&self, x: f64, z: f64, radius: f64, mut f: F) {
+        for k in self.index.within(x, z, radius) {
+            f(self.fluid[k]);
+        }
+    }
+
     /// Reads the fluid at (x, z). NaN values where no fluid is within the support.
     pub fn sample<K: Kernel>(&self, kernel: &K, ps: &Particles, x: f64, z: f64) -> ProbeValue {
         let mut s = 0.0;
         let mut sp = 0.0;
         let mut svx = 0.0;
         let mut svz = 0.0;
-        for k in self.index.within(x, z, kernel.support_radius()) {
-            let j = self.fluid[k];
+        self.visit_sorted_within(x, z, kernel.support_radius(), |j| {
             let r = ((x - ps.x[j]).powi(2) + (z - ps.z[j]).powi(2)).sqrt();
             let vw = ps.mass[j] / ps.rho[j] * kernel.w(r);
             s += vw;
             sp += vw * ps.p[j];
             svx += vw * ps.vx[j];
             svz += vw * ps.vz[j];
-        }
+        });
         if s > 0.0 {
             ProbeValue {
                 p: sp / s,

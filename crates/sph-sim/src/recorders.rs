@@ -9,6 +9,7 @@ use crate::build::Built;
 use crate::gauges::{
     body_header, body_row, gauge_header, gauge_row, oil_header, oil_row, OilRoutes,
 };
+use crate::noise::noise_energy;
 use crate::output::csv::CsvTable;
 use crate::phase_diagnostics::{phase_stats, CSV_HEADER};
 use crate::probes::ProbeIndex;
@@ -471,7 +472,7 @@ impl<K: Kernel> Recorder<K> for Lines {
 }
 
 /// Columns of `energy.csv`.
-pub const ENERGY_HEADER: [&str; 12] = [
+pub const ENERGY_HEADER: [&str; 13] = [
     "t",
     "fluid_kinetic",
     "fluid_potential",
@@ -484,6 +485,7 @@ pub const ENERGY_HEADER: [&str; 12] = [
     "fluid_pz",
     "bodies_px",
     "bodies_pz",
+    "fluid_noise",
 ];
 
 /// `energy.csv`: the energy budget and momentum of the fluid and the floating bodies (J/m and
@@ -492,7 +494,9 @@ pub const ENERGY_HEADER: [&str; 12] = [
 /// for the fluid and, apart, for the boundary particles (whose density the dynamic boundary
 /// condition changes); a floating body's kinetic energy is ½ M |v|² + ½ I Ω². Without
 /// dissipation and without paddles (which do work on the fluid), `total` stays constant: its
-/// drift measures what the scheme loses or gains.
+/// drift measures what the scheme loses or gains. `fluid_noise` is the part of
+/// `fluid_kinetic` that is particle-scale noise, the departure of each particle's velocity from
+/// the linear fit of its neighbours' ([`crate::noise`]); it is not a separate term of `total`.
 pub struct Energy(CsvTable);
 
 impl Energy {
@@ -517,6 +521,9 @@ impl<K: Kernel> Recorder<K> for Energy {
     }
     fn restore(&mut self, s: RecorderState) {
         self.0 = s.table;
+    }
+    fn needs_index(&self) -> bool {
+        true
     }
     fn sample(&mut self, at: &At<K>) {
         let ps = at.particles;
@@ -551,8 +558,11 @@ impl<K: Kernel> Recorder<K> for Energy {
             bpz += m * s.vz;
         }
         let total = kinetic + potential + internal + wall + bk + bp;
+        let noise = at
+            .index
+            .map_or(f64::NAN, |index| noise_energy(at.kernel, ps, index));
         self.0.push(vec![
-            at.t, kinetic, potential, internal, wall, bk, bp, total, px, pz, bpx, bpz,
+            at.t, kinetic, potential, internal, wall, bk, bp, total, px, pz, bpx, bpz, noise,
         ]);
     }
 }

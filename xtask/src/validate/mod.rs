@@ -11,6 +11,7 @@ mod floating_waves;
 mod hydrostatic;
 mod hysing;
 mod laplace;
+mod noise;
 mod oil_beach;
 mod oil_plume;
 mod phases;

@@ -689,6 +689,7 @@ pub fn run_case(ctx: &Ctx) -> Result<Outcome> {
     );
 
     notes(&tank, &fit, &recs, &mut out);
+    out.notes.extend(crate::validate::noise::note(&report));
     plot(ctx, &report.gauges, &fit, &xs, &mut out)?;
     Ok(out)
 }

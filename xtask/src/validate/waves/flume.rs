@@ -254,6 +254,7 @@ pub fn run_regular(ctx: &Ctx) -> Result<Outcome> {
     out.notes.push(flume.theory_note());
     flume.reflection(&report, &mut out)?;
     out.notes.push(flume.steady_loss(&report)?);
+    out.notes.extend(crate::validate::noise::note(&report));
     let plot = Plot {
         file: "gauges.png",
         caption: "Free-surface elevation at 1, 1.5 and 2 wavelengths from the paddle",
