@@ -307,7 +307,7 @@ pub fn differences(a: &[u8], b: &[u8]) -> Option<String> {
     Some(msg)
 }
 
-/// Compares two run output folders byte for byte: `diagnostics.csv`, `probes.csv`,
+/// Compares two run output folders byte for byte: `diagnostics.csv`, `probes.csv`, `energy.csv`,
 /// `particles.pvd` and every file in `vtu/` (both folders must hold the same VTU names).
 /// Returns one message per difference (empty if identical) and the number of files compared.
 pub fn compare_outputs(a: &Path, b: &Path) -> (Vec<String>, usize) {
@@ -330,6 +330,7 @@ pub fn compare_outputs(a: &Path, b: &Path) -> (Vec<String>, usize) {
         "diagnostics.csv".to_string(),
         "probes.csv".to_string(),
         "excluded.csv".to_string(),
+        "energy.csv".to_string(),
         "particles.pvd".to_string(),
     ];
     // the wave outputs, where a case has gauges or moving bodies

@@ -1,5 +1,5 @@
 //! The same case on 1, 2 and 3 threads gives the same bits: every VTU frame, `diagnostics.csv`,
-//! `probes.csv`, `particles.pvd`, and the particle state at every diagnostics sample.
+//! `probes.csv`, `energy.csv`, `particles.pvd`, and the particle state at every diagnostics sample.
 
 use boomsph_tests::{
     assert_same_outputs, dry_probe, state_bits, tiny_dam_break, wet_probe, Scratch,
@@ -75,8 +75,8 @@ fn one_two_and_three_threads_give_identical_outputs() {
             &out,
             &format!("1 thread vs {threads} threads"),
         );
-        // diagnostics, probes, excluded, the PVD file and 7 VTU frames
-        assert_eq!(files, 4 + 7, "7 VTU frames expected");
+        // diagnostics, probes, excluded, energy (its noise too), the PVD file and 7 VTU frames
+        assert_eq!(files, 5 + 7, "7 VTU frames expected");
     }
 }
 
