@@ -2,7 +2,7 @@
 """The regular-waves-flume's loss of height along the flume beyond the linear transient
 (docs/validation.md, "Where the flume's height goes, term by term").
 
-    python3 docs/scripts/flume_loss.py RUN_DIR [RUN_DIR ...]
+    python3 docs/scripts/flume_loss.py [--depth D] [--gauges NAME=X,...] RUN_DIR [RUN_DIR ...]
 
 RUN_DIR is the output folder of `sph run cases/regular-waves-flume.ron --set time.end=14 ...`.
 For each window it prints the least-squares slope of ln(H_sph / H_linear) against x, in % per
@@ -11,6 +11,8 @@ height (twice the amplitude of eta's Fourier component at the paddle's period) a
 linear theory's for the run's own paddle motion (bodies.csv, paddle_x): each Fourier component
 of the stroke carried to the gauge with Biesel's piston transfer H/S = 4 sinh^2 kd /
 (2kd + sinh 2kd) and the dispersion relation w^2 = g k tanh kd, the evanescent modes left out.
+`--depth` (m, default the case file's 0.5) and `--gauges` (default the case file's eight
+gauges g05L-g35L) serve runs of the flume changed with `--set` (a deeper flume, other gauges).
 Needs numpy.
 """
 import csv
@@ -30,6 +32,20 @@ def first_harmonic_height(t, eta, t0, t1):
     ts, e = t[m], eta[m] - eta[m].mean()
     w = 2 * math.pi / PERIOD
     return 4 / len(ts) * math.hypot((e * np.cos(w * ts)).sum(), (e * np.sin(w * ts)).sum())
+
+
+def options(args):
+    """Takes --depth and --gauges off the front of `args`; returns the run folders."""
+    global DEPTH, GAUGES
+    while args and args[0].startswith("--"):
+        flag, value, args = args[0], args[1], args[2:]
+        if flag == "--depth":
+            DEPTH = float(value)
+        elif flag == "--gauges":
+            GAUGES = {n: float(x) for n, x in (g.split("=") for g in value.split(","))}
+        else:
+            sys.exit(f"unknown option {flag}")
+    return args
 
 
 def wavenumber(w):
@@ -60,7 +76,7 @@ def linear_gauges(run, dt=0.005, n=2**18):
 
 
 def main():
-    for run in sys.argv[1:]:
+    for run in options(sys.argv[1:]):
         rows = list(csv.reader(open(f"{run}/gauges.csv")))
         head = rows[0]
         data = np.array([[float(v) if v not in ("", "nan", "NaN") else np.nan for v in r]
