@@ -404,6 +404,24 @@ impl Particles {
     pub fn n_fluid(&self) -> usize {
         self.kind.iter().filter(|&&k| k == Kind::Fluid).count()
     }
+
+    /// The evolving state of particle `i` by name (position, velocity, density, pressure), in
+    /// the order a message about its first non-finite value names them.
+    pub fn state_of(&self, i: usize) -> [(&'static str, f64); 6] {
+        [
+            ("x", self.x[i]),
+            ("z", self.z[i]),
+            ("vx", self.vx[i]),
+            ("vz", self.vz[i]),
+            ("rho", self.rho[i]),
+            ("p", self.p[i]),
+        ]
+    }
+
+    /// The first quantity of particle `i`'s [`Particles::state_of`] that is not finite.
+    pub fn first_non_finite(&self, i: usize) -> Option<(&'static str, f64)> {
+        self.state_of(i).into_iter().find(|(_, v)| !v.is_finite())
+    }
 }
 
 #[cfg(test)]

@@ -578,24 +578,8 @@ fn first_non_finite<S: Stepper>(s: &S) -> Option<SimError> {
     if !any_bad {
         return None;
     }
-    let i = (0..ps.len()).find(|&i| {
-        !(ps.x[i].is_finite()
-            && ps.z[i].is_finite()
-            && ps.vx[i].is_finite()
-            && ps.vz[i].is_finite()
-            && ps.rho[i].is_finite()
-            && ps.p[i].is_finite())
-    })?;
-    let (quantity, value) = [
-        ("x", ps.x[i]),
-        ("z", ps.z[i]),
-        ("vx", ps.vx[i]),
-        ("vz", ps.vz[i]),
-        ("rho", ps.rho[i]),
-        ("p", ps.p[i]),
-    ]
-    .into_iter()
-    .find(|(_, v)| !v.is_finite())?;
+    let (i, (quantity, value)) =
+        (0..ps.len()).find_map(|i| ps.first_non_finite(i).map(|q| (i, q)))?;
     Some(SimError::Diverged {
         t: s.time(),
         step: s.steps(),

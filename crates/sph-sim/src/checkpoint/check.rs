@@ -286,17 +286,8 @@ pub(super) fn check_particles(
                 reference.mass[j]
             ));
         }
-        for (q, v) in [
-            ("x", ps.x[i]),
-            ("z", ps.z[i]),
-            ("vx", ps.vx[i]),
-            ("vz", ps.vz[i]),
-            ("rho", ps.rho[i]),
-            ("p", ps.p[i]),
-        ] {
-            if !v.is_finite() {
-                return Err(format!("{q} of particle id {id} is {v}"));
-            }
+        if let Some((q, v)) = ps.first_non_finite(i) {
+            return Err(format!("{q} of particle id {id} is {v}"));
         }
         if ps.rho[i] <= 0.0 {
             return Err(format!(
